@@ -1,0 +1,106 @@
+#pragma once
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace livebridge
+{
+  /** Where and how often a run writes its results. */
+  struct OutputParameters
+  {
+    /** Output directory; empty means output/<prm file name without .prm>. */
+    std::string directory = "";
+    /** Interval between output steps [h]. */
+    double interval = 1.0;
+
+    void
+    declare(dealii::ParameterHandler &prm);
+  };
+
+  /**
+   * Write @p contents to @p path through a temporary file in the same
+   * directory and a rename, so that a killed run never leaves a truncated
+   * file behind.
+   */
+  void
+  write_file_atomically(const std::string &path, const std::string &contents);
+
+  /** One row of timeseries.csv (DESIGN.md §5); empty optionals print empty. */
+  struct ObservableRecord
+  {
+    double                t_h = 0.0;
+    std::optional<double> R1_um, R_neck_um, R2_um, r_contact_top_um,
+      r_contact_bottom_um, R_film_top_um, R_film_bottom_um, V_bridge_um3,
+      V_film_um3, energy, dt_h, n_cells, n_dofs, wall_s;
+  };
+
+  /**
+   * The time series of a run, kept in memory and rewritten atomically at
+   * each output step.
+   */
+  class TimeSeriesWriter
+  {
+  public:
+    explicit TimeSeriesWriter(std::string path);
+
+    /** Append a row and rewrite the file. */
+    void
+    append(const ObservableRecord &record);
+
+    const std::vector<ObservableRecord> &
+    records() const
+    {
+      return rows;
+    }
+
+    /** The header line of timeseries.csv. */
+    static std::string
+    header();
+
+  private:
+    std::string                   path;
+    std::vector<ObservableRecord> rows;
+  };
+
+  /**
+   * Ordered key/value pairs written as a flat JSON object. Values are stored
+   * already encoded (number, string, bool, null).
+   */
+  class JsonSummary
+  {
+  public:
+    void
+    add(const std::string &key, double value);
+    void
+    add(const std::string &key, std::optional<double> value);
+    void
+    add(const std::string &key, const std::string &value);
+    void
+    add(const std::string &key, const char *value);
+    void
+    add(const std::string &key, bool value);
+    void
+    add(const std::string &key, long long value);
+
+    std::string
+    str() const;
+    void
+    write(const std::string &path) const;
+
+  private:
+    std::vector<std::pair<std::string, std::string>> entries;
+  };
+
+  /** Format a double with full precision for CSV/JSON. */
+  std::string
+  format_number(double value);
+
+  /** Write a ParaView .pvd collection of (time, file name) pairs. */
+  void
+  write_pvd(const std::string                                   &path,
+            const std::vector<std::pair<double, std::string>> &entries);
+} // namespace livebridge

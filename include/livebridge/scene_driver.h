@@ -1,0 +1,39 @@
+#pragma once
+
+#include <livebridge/observables.h>
+#include <livebridge/scene_parameters.h>
+
+#include <string>
+
+namespace livebridge
+{
+  /**
+   * Run a scene at the level chosen by Model/Level, writing timeseries.csv,
+   * summary.json and shape files into @p output_directory, which must exist.
+   * Returns the run's result; prints a short summary on @p log.
+   */
+  RunResult
+  run_scene(const SceneParameters &parameters,
+            const std::string     &output_directory,
+            std::ostream          &log);
+
+  /** The ODE level (the paper's cylinder model). */
+  RunResult
+  run_cylinder_model(const SceneParameters &parameters,
+                     const std::string     &output_directory);
+
+  /** The quasi-static Young-Laplace level. */
+  RunResult
+  run_quasistatic_model(const SceneParameters &parameters,
+                        const std::string     &output_directory);
+
+  /**
+   * Write summary.json (DESIGN.md §5) from a finished run.
+   */
+  void
+  write_summary(const SceneParameters               &parameters,
+                const std::vector<ObservableRecord> &records,
+                const RunResult                     &result,
+                double                               wall_seconds,
+                const std::string                   &output_directory);
+} // namespace livebridge

@@ -1,0 +1,93 @@
+#pragma once
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <livebridge/biology.h>
+#include <livebridge/geometry.h>
+#include <livebridge/mechanics.h>
+#include <livebridge/output.h>
+
+#include <string>
+#include <vector>
+
+namespace livebridge
+{
+  /** Which level of fidelity solves the scene (DESIGN.md §2). */
+  struct ModelParameters
+  {
+    /** ode | quasistatic | phasefield */
+    std::string level = "ode";
+    /** R1 below which the reduced models declare rupture [µm]. */
+    double rupture_radius = 0.0;
+    /** Stop the run at rupture instead of following the pieces. */
+    bool stop_at_rupture = true;
+
+    void
+    declare(dealii::ParameterHandler &prm);
+  };
+
+  /** Time interval of a run. */
+  struct TimeParameters
+  {
+    /** End time [h]. */
+    double end_time = 100.0;
+
+    void
+    declare(dealii::ParameterHandler &prm);
+  };
+
+  /**
+   * Every parameter of a scene. Each module declares its own subsection
+   * next to the code that uses it; this class only gathers them, reads a
+   * prm file plus --set overrides, and checks them. Bad input throws
+   * InputError before anything is written.
+   */
+  class SceneParameters
+  {
+  public:
+    SceneParameters();
+
+    // The ParameterHandler binds to the members below: no copies.
+    SceneParameters(const SceneParameters &) = delete;
+    SceneParameters &
+    operator=(const SceneParameters &) = delete;
+
+    /**
+     * Read @p prm_file, then apply overrides of the form
+     * "Section/Name=value" (nested sections separated by '/').
+     */
+    void
+    read(const std::string &prm_file, const std::vector<std::string> &sets);
+
+    /** Print every parameter with its documentation. */
+    void
+    print(std::ostream &out) const;
+
+    /** Name of the file the parameters were read from. */
+    const std::string &
+    source() const
+    {
+      return source_file;
+    }
+
+    ModelParameters     model;
+    GeometryParameters  geometry;
+    BiologyParameters   biology;
+    MechanicsParameters mechanics;
+    TimeParameters      time;
+    OutputParameters    output;
+
+    /** The underlying handler; extra modules declare their sections here. */
+    dealii::ParameterHandler prm;
+
+  private:
+    void
+    apply_override(const std::string &assignment);
+    void
+    parse_from_string(const std::string &text, const std::string &name);
+    void
+    finalize();
+
+    std::string source_file = "<defaults>";
+  };
+} // namespace livebridge

@@ -1,0 +1,197 @@
+#include <livebridge/output.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+#include <unistd.h>
+
+namespace livebridge
+{
+  void
+  OutputParameters::declare(dealii::ParameterHandler &prm)
+  {
+    using namespace dealii;
+    prm.enter_subsection("Output");
+    prm.add_parameter("Directory",
+                      directory,
+                      "Directory for timeseries.csv, summary.json and the "
+                      "shape files. Empty: output/<prm file name without "
+                      ".prm>. The command line option --output overrides it.",
+                      Patterns::Anything());
+    prm.add_parameter("Interval",
+                      interval,
+                      "[h] Time between output steps (rows of timeseries.csv "
+                      "and shape snapshots).",
+                      Patterns::Double(1.0e-6, 1.0e5));
+    prm.leave_subsection();
+  }
+
+  void
+  write_file_atomically(const std::string &path, const std::string &contents)
+  {
+    namespace fs = std::filesystem;
+    const fs::path target(path);
+    const fs::path tmp =
+      target.parent_path() /
+      ("." + target.filename().string() + ".tmp" + std::to_string(getpid()));
+    {
+      std::ofstream out(tmp, std::ios::binary);
+      if (!out)
+        throw std::runtime_error("cannot write " + tmp.string());
+      out << contents;
+      out.flush();
+      if (!out)
+        throw std::runtime_error("failed writing " + tmp.string());
+    }
+    fs::rename(tmp, target);
+  }
+
+  std::string
+  format_number(const double value)
+  {
+    if (!std::isfinite(value))
+      return std::isnan(value) ? "nan" : (value > 0 ? "inf" : "-inf");
+    std::ostringstream s;
+    s << std::setprecision(12) << value;
+    return s.str();
+  }
+
+  TimeSeriesWriter::TimeSeriesWriter(std::string path)
+    : path(std::move(path))
+  {}
+
+  std::string
+  TimeSeriesWriter::header()
+  {
+    return "t_h,R1_um,R_neck_um,R2_um,r_contact_top_um,r_contact_bottom_um,"
+           "R_film_top_um,R_film_bottom_um,V_bridge_um3,V_film_um3,energy,"
+           "dt_h,n_cells,n_dofs,wall_s";
+  }
+
+  void
+  TimeSeriesWriter::append(const ObservableRecord &record)
+  {
+    rows.push_back(record);
+    std::ostringstream out;
+    out << header() << '\n';
+    const auto cell = [&out](const std::optional<double> &v) {
+      out << ',';
+      if (v && std::isfinite(*v))
+        out << format_number(*v);
+    };
+    for (const auto &r : rows)
+      {
+        out << format_number(r.t_h);
+        for (const auto *v : {&r.R1_um,
+                              &r.R_neck_um,
+                              &r.R2_um,
+                              &r.r_contact_top_um,
+                              &r.r_contact_bottom_um,
+                              &r.R_film_top_um,
+                              &r.R_film_bottom_um,
+                              &r.V_bridge_um3,
+                              &r.V_film_um3,
+                              &r.energy,
+                              &r.dt_h,
+                              &r.n_cells,
+                              &r.n_dofs,
+                              &r.wall_s})
+          cell(*v);
+        out << '\n';
+      }
+    write_file_atomically(path, out.str());
+  }
+
+  namespace
+  {
+    std::string
+    json_string(const std::string &s)
+    {
+      std::string r = "\"";
+      for (const char c : s)
+        {
+          if (c == '"' || c == '\\')
+            r += '\\';
+          r += c;
+        }
+      return r + "\"";
+    }
+  } // namespace
+
+  void
+  JsonSummary::add(const std::string &key, const double value)
+  {
+    entries.emplace_back(key,
+                         std::isfinite(value) ? format_number(value) : "null");
+  }
+
+  void
+  JsonSummary::add(const std::string &key, const std::optional<double> value)
+  {
+    if (value)
+      add(key, *value);
+    else
+      entries.emplace_back(key, "null");
+  }
+
+  void
+  JsonSummary::add(const std::string &key, const std::string &value)
+  {
+    entries.emplace_back(key, json_string(value));
+  }
+
+  void
+  JsonSummary::add(const std::string &key, const char *value)
+  {
+    add(key, std::string(value));
+  }
+
+  void
+  JsonSummary::add(const std::string &key, const bool value)
+  {
+    entries.emplace_back(key, value ? "true" : "false");
+  }
+
+  void
+  JsonSummary::add(const std::string &key, const long long value)
+  {
+    entries.emplace_back(key, std::to_string(value));
+  }
+
+  std::string
+  JsonSummary::str() const
+  {
+    std::ostringstream out;
+    out << "{\n";
+    for (std::size_t i = 0; i < entries.size(); ++i)
+      out << "  " << json_string(entries[i].first) << ": "
+          << entries[i].second << (i + 1 < entries.size() ? ",\n" : "\n");
+    out << "}\n";
+    return out.str();
+  }
+
+  void
+  JsonSummary::write(const std::string &path) const
+  {
+    write_file_atomically(path, str());
+  }
+
+  void
+  write_pvd(const std::string                                   &path,
+            const std::vector<std::pair<double, std::string>> &entries)
+  {
+    std::ostringstream out;
+    out << "<?xml version=\"1.0\"?>\n"
+        << "<VTKFile type=\"Collection\" version=\"0.1\" "
+           "byte_order=\"LittleEndian\">\n  <Collection>\n";
+    for (const auto &[t, file] : entries)
+      out << "    <DataSet timestep=\"" << format_number(t)
+          << "\" group=\"\" part=\"0\" file=\"" << file << "\"/>\n";
+    out << "  </Collection>\n</VTKFile>\n";
+    write_file_atomically(path, out.str());
+  }
+} // namespace livebridge

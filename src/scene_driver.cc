@@ -1,0 +1,122 @@
+#include <deal.II/base/timer.h>
+
+#include <livebridge/cylinder_model.h>
+#include <livebridge/input_error.h>
+#include <livebridge/scene_driver.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+namespace livebridge
+{
+  RunResult
+  run_cylinder_model(const SceneParameters &parameters,
+                     const std::string     &output_directory)
+  {
+    dealii::Timer       timer;
+    const double        b = parameters.geometry.plate_gap();
+    const double        V0 = parameters.geometry.initial_volume();
+    const CylinderModel model(parameters.biology, b, V0);
+    TimeSeriesWriter    series(output_directory + "/timeseries.csv");
+
+    RunResult    result;
+    const double t_rupture =
+      model.rupture_time(parameters.model.rupture_radius);
+    result.ruptured = t_rupture >= 0.0 && t_rupture <= parameters.time.end_time;
+    const double t_end = result.ruptured ? t_rupture : parameters.time.end_time;
+    if (result.ruptured)
+      result.t_rupture = t_rupture;
+
+    const double dt      = parameters.output.interval;
+    const auto   n_steps = static_cast<long long>(std::floor(t_end / dt + 1e-9));
+    double       t_previous = 0.0;
+    const auto   record = [&](const double t) {
+      ObservableRecord r;
+      r.t_h       = t;
+      r.R1_um     = model.radius(t);
+      r.R_neck_um = r.R1_um;
+      r.r_contact_top_um = r.r_contact_bottom_um = r.R1_um;
+      r.R_film_top_um = r.R_film_bottom_um =
+        model.initial_radius() + parameters.biology.spreading_distance(t);
+      r.V_bridge_um3 = model.volume(t);
+      r.V_film_um3   = model.film_volume(t);
+      r.dt_h         = t - t_previous;
+      r.wall_s       = timer.wall_time();
+      t_previous     = t;
+      const double balance =
+        std::abs(*r.V_bridge_um3 + *r.V_film_um3 - V0 - model.grown_volume(t)) /
+        V0;
+      result.max_mass_balance_error =
+        std::max(result.max_mass_balance_error, balance);
+      series.append(r);
+      ++result.steps;
+    };
+    for (long long i = 0; i <= n_steps; ++i)
+      record(i * dt);
+    if (t_end > n_steps * dt * (1 + 1e-12) + 1e-12)
+      record(t_end);
+    --result.steps; // the initial state is not a step
+
+    write_summary(
+      parameters, series.records(), result, timer.wall_time(), output_directory);
+    return result;
+  }
+
+  void
+  write_summary(const SceneParameters               &parameters,
+                const std::vector<ObservableRecord> &records,
+                const RunResult                     &result,
+                const double                         wall_seconds,
+                const std::string                   &output_directory)
+  {
+    const auto &g = parameters.geometry;
+    JsonSummary s;
+    s.add("level", parameters.model.level);
+    s.add("dimension",
+          parameters.model.level == "phasefield" ? (long long)g.dimension :
+                                                   0LL);
+    s.add("coordinates",
+          parameters.model.level == "phasefield" ? g.coordinates : "reduced");
+    s.add("R0_um", g.aggregate_radius);
+    s.add("C", g.effective_compression_ratio());
+    s.add("b_um", g.plate_gap());
+    s.add("ruptured", result.ruptured);
+    s.add("t_rupture_h",
+          result.ruptured ? std::optional<double>(result.t_rupture) :
+                            std::optional<double>());
+    s.add("R1_star_um", radius_before_rupture(records, result));
+    s.add("k_um_per_h", thinning_velocity(records, result));
+    s.add("max_mass_balance_error", result.max_mass_balance_error);
+    s.add("steps", result.steps);
+    s.add("wall_s", wall_seconds);
+    s.write(output_directory + "/summary.json");
+  }
+
+  RunResult
+  run_scene(const SceneParameters &parameters,
+            const std::string     &output_directory,
+            std::ostream          &log)
+  {
+    dealii::Timer timer;
+    RunResult     result;
+    const auto   &level = parameters.model.level;
+    if (level != "ode" && level != "quasistatic")
+      throw InputError(parameters.source() + ": parameter Model/Level = " +
+                       level +
+                       ": not available in this build (ode, quasistatic)");
+    // Only now, with the input known to be good, touch the file system.
+    std::filesystem::create_directories(output_directory);
+    if (level == "ode")
+      result = run_cylinder_model(parameters, output_directory);
+    else
+      result = run_quasistatic_model(parameters, output_directory);
+
+    std::ifstream summary(output_directory + "/summary.json");
+    log << "LiveBridge " << level << " run of " << parameters.source()
+        << " finished in " << timer.wall_time() << " s\n"
+        << "output: " << output_directory << "/{timeseries.csv,summary.json}\n"
+        << summary.rdbuf();
+    return result;
+  }
+} // namespace livebridge

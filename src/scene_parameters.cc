@@ -1,0 +1,127 @@
+#include <livebridge/input_error.h>
+#include <livebridge/scene_parameters.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace livebridge
+{
+  void
+  ModelParameters::declare(dealii::ParameterHandler &prm)
+  {
+    using namespace dealii;
+    prm.enter_subsection("Model");
+    prm.add_parameter(
+      "Level",
+      level,
+      "Level of fidelity: 'ode' (the paper's cylinder model, eq. 2), "
+      "'quasistatic' (volume balance + axisymmetric Young-Laplace shape with "
+      "its capillary stability limit), 'phasefield' (the PDE model).",
+      Patterns::Selection("ode|quasistatic|phasefield"));
+    prm.add_parameter("Rupture radius",
+                      rupture_radius,
+                      "[µm] Level ode: the bridge ruptures when R1 falls to "
+                      "this radius (0: when it vanishes).",
+                      Patterns::Double(0.0, 1.0e4));
+    prm.add_parameter("Stop at rupture",
+                      stop_at_rupture,
+                      "Stop the run at rupture. Reduced levels always stop "
+                      "(they have no shape after rupture).",
+                      Patterns::Bool());
+    prm.leave_subsection();
+  }
+
+  void
+  TimeParameters::declare(dealii::ParameterHandler &prm)
+  {
+    using namespace dealii;
+    prm.enter_subsection("Time");
+    prm.add_parameter("End time",
+                      end_time,
+                      "[h] Duration of the run. Paper: experiments up to "
+                      "about 100 h.",
+                      Patterns::Double(0.0, 1.0e5));
+    prm.leave_subsection();
+  }
+
+  SceneParameters::SceneParameters()
+  {
+    model.declare(prm);
+    geometry.declare(prm);
+    biology.declare(prm);
+    mechanics.declare(prm);
+    time.declare(prm);
+    output.declare(prm);
+    geometry.finalize(source_file);
+  }
+
+  void
+  SceneParameters::parse_from_string(const std::string &text,
+                                     const std::string &name)
+  {
+    try
+      {
+        prm.parse_input_from_string(text, "", false);
+      }
+    catch (const dealii::ExceptionBase &e)
+      {
+        std::ostringstream info;
+        e.print_info(info);
+        throw InputError(name + ": " + one_line(info.str()));
+      }
+  }
+
+  void
+  SceneParameters::read(const std::string              &prm_file,
+                        const std::vector<std::string> &sets)
+  {
+    source_file = prm_file;
+    std::ifstream in(prm_file);
+    if (!std::filesystem::is_regular_file(prm_file) || !in)
+      throw InputError(prm_file + ": cannot open the parameter file");
+    std::stringstream text;
+    text << in.rdbuf();
+    parse_from_string(text.str(), prm_file);
+    for (const auto &assignment : sets)
+      apply_override(assignment);
+    finalize();
+  }
+
+  void
+  SceneParameters::apply_override(const std::string &assignment)
+  {
+    const auto        equal = assignment.find('=');
+    const std::string path  = one_line(assignment.substr(0, equal));
+    const auto        slash = path.rfind('/');
+    if (equal == std::string::npos || slash == std::string::npos ||
+        slash == 0 || slash + 1 == path.size())
+      throw InputError("--set '" + assignment +
+                       "': expected the form \"Section/Name=value\"");
+    std::string       text, section;
+    std::stringstream sections(path.substr(0, slash));
+    unsigned int      depth = 0;
+    while (std::getline(sections, section, '/'))
+      {
+        text += "subsection " + one_line(section) + "\n";
+        ++depth;
+      }
+    text += "set " + path.substr(slash + 1) + " = " +
+            one_line(assignment.substr(equal + 1)) + "\n";
+    for (unsigned int i = 0; i < depth; ++i)
+      text += "end\n";
+    parse_from_string(text, "--set '" + assignment + "'");
+  }
+
+  void
+  SceneParameters::finalize()
+  {
+    geometry.finalize(source_file);
+  }
+
+  void
+  SceneParameters::print(std::ostream &out) const
+  {
+    prm.print_parameters(out, dealii::ParameterHandler::Text);
+  }
+} // namespace livebridge

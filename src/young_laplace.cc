@@ -1,0 +1,466 @@
+#include <deal.II/base/numbers.h>
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/lapack_full_matrix.h>
+#include <deal.II/lac/vector.h>
+
+#include <livebridge/young_laplace.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace livebridge
+{
+  using dealii::numbers::PI;
+
+  namespace
+  {
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+    /**
+     * State along the half meridian: r, z, psi, half volume, half area and
+     * the antisymmetric Jacobi field f with its derivative g.
+     */
+    using State = std::array<double, 7>;
+
+    State
+    rhs(const State &y, const double P)
+    {
+      const double r = y[0], psi = y[2];
+      const double c = std::cos(psi), s = std::sin(psi);
+      const double k_phi = s / r, k_m = P - k_phi;
+      return {c,
+              s,
+              k_m,
+              PI * r * r * s,
+              2.0 * PI * r,
+              y[6],
+              -(c / r) * y[6] - (k_m * k_m + k_phi * k_phi) * y[5]};
+    }
+  } // namespace
+
+  struct YoungLaplaceBridge::Shot
+  {
+    State               end{};
+    bool                ok = false;
+    std::vector<double> r, z, psi;
+  };
+
+  double
+  BridgeProfile::meridional_curvature(const unsigned int i) const
+  {
+    return P - std::sin(psi[i]) / r[i];
+  }
+
+  std::vector<std::array<double, 2>>
+  BridgeProfile::contour() const
+  {
+    std::vector<std::array<double, 2>> points;
+    for (std::size_t i = r.size(); i-- > 1;)
+      points.push_back({r[i], -z[i]});
+    for (std::size_t i = 0; i < r.size(); ++i)
+      points.push_back({r[i], z[i]});
+    return points;
+  }
+
+  YoungLaplaceBridge::YoungLaplaceBridge(const double       plate_gap,
+                                         const double       contact_angle,
+                                         const unsigned int n_steps)
+    : b(plate_gap)
+    , theta(contact_angle)
+    , n_steps(n_steps)
+  {
+    if (!(plate_gap > 0) || !(contact_angle > 0 && contact_angle < PI))
+      throw std::invalid_argument("YoungLaplaceBridge: need b > 0 and "
+                                  "0 < theta < pi");
+  }
+
+  // Classical RK4 with a fixed number of steps: the end state is then a
+  // smooth function of (R1, P, L), which Newton's method needs. The state
+  // is 7 doubles and this loop is the hot spot of the quasi-static level.
+  YoungLaplaceBridge::Shot
+  YoungLaplaceBridge::shoot(const double R1,
+                            const double P,
+                            const double L,
+                            const bool   keep_nodes) const
+  {
+    Shot  shot;
+    State y{R1, 0.0, 0.5 * PI, 0.0, 0.0, 0.0, 1.0};
+    if (!(R1 > 0) || !(L > 0))
+      return shot;
+    const double h = L / n_steps;
+    if (keep_nodes)
+      {
+        shot.r.reserve(n_steps + 1);
+        shot.z.reserve(n_steps + 1);
+        shot.psi.reserve(n_steps + 1);
+      }
+    const auto store = [&]() {
+      if (keep_nodes)
+        {
+          shot.r.push_back(y[0]);
+          shot.z.push_back(y[1]);
+          shot.psi.push_back(y[2]);
+        }
+    };
+    store();
+    for (unsigned int step = 0; step < n_steps; ++step)
+      {
+        State        k1 = rhs(y, P), tmp;
+        const auto   add = [&](const State &k, const double a) {
+          for (unsigned int c = 0; c < 7; ++c)
+            tmp[c] = y[c] + a * k[c];
+          return tmp;
+        };
+        const State k2 = rhs(add(k1, 0.5 * h), P);
+        const State k3 = rhs(add(k2, 0.5 * h), P);
+        const State k4 = rhs(add(k3, h), P);
+        for (unsigned int c = 0; c < 7; ++c)
+          y[c] += h / 6.0 * (k1[c] + 2.0 * k2[c] + 2.0 * k3[c] + k4[c]);
+        if (!(y[0] > 1e-9 * b))
+          return shot;
+        store();
+      }
+    shot.end = y;
+    shot.ok  = true;
+    return shot;
+  }
+
+  BridgeProfile
+  YoungLaplaceBridge::make_profile(const Shot  &shot,
+                                   const double R1,
+                                   const double P,
+                                   const double L) const
+  {
+    BridgeProfile p;
+    p.R1             = R1;
+    p.P              = P;
+    p.L              = L;
+    p.volume         = 2.0 * shot.end[3];
+    p.free_area      = 2.0 * shot.end[4];
+    p.contact_radius = shot.end[0];
+    p.r              = shot.r;
+    p.z              = shot.z;
+    p.psi            = shot.psi;
+    p.neck_radius    = *std::min_element(p.r.begin(), p.r.end());
+    return p;
+  }
+
+  // Newton on the scaled unknowns (R1, P, L) / half-gap with a central
+  // finite-difference Jacobian and backtracking. With fix_volume = false,
+  // R1 is held and only (P, L) are solved for.
+  BridgeProfile
+  YoungLaplaceBridge::newton(double       R1,
+                             double       P,
+                             double       L,
+                             const bool   fix_volume,
+                             const double V,
+                             const double angle) const
+  {
+    const double a = 0.5 * b; // length scale
+    const unsigned int n = fix_volume ? 3 : 2;
+    std::array<double, 3> x{R1 / a, P * a, L / a};
+    const auto residual = [&](const std::array<double, 3> &u) {
+      const Shot shot = shoot(u[0] * a, u[1] / a, u[2] * a, false);
+      std::array<double, 3> F{nan, nan, nan};
+      if (!shot.ok)
+        return F;
+      F[0] = shot.end[1] / a - 1.0;
+      F[1] = shot.end[2] - angle;
+      F[2] = fix_volume ? 2.0 * shot.end[3] / V - 1.0 : 0.0;
+      return F;
+    };
+    const auto norm = [n](const std::array<double, 3> &F) {
+      double s = 0;
+      for (unsigned int i = 0; i < n; ++i)
+        s += F[i] * F[i];
+      return std::isfinite(s) ? std::sqrt(s) : std::numeric_limits<double>::infinity();
+    };
+    // Unknowns: (R1, P, L) when the volume is fixed, else (P, L).
+    const unsigned int first = fix_volume ? 0 : 1;
+
+    std::array<double, 3> F = residual(x);
+    if (!std::isfinite(norm(F)))
+      throw std::runtime_error("Young-Laplace shooting: initial guess fails");
+    for (unsigned int it = 0; it < 60 && norm(F) > 1e-13; ++it)
+      {
+        dealii::LAPACKFullMatrix<double> J(n, n);
+        for (unsigned int j = 0; j < n; ++j)
+          {
+            const double h = 1e-6 * std::max(1.0, std::abs(x[first + j]));
+            auto xp = x, xm = x;
+            xp[first + j] += h;
+            xm[first + j] -= h;
+            const auto Fp = residual(xp), Fm = residual(xm);
+            for (unsigned int i = 0; i < n; ++i)
+              J(i, j) = (Fp[i] - Fm[i]) / (2 * h);
+          }
+        dealii::Vector<double> step(n);
+        for (unsigned int i = 0; i < n; ++i)
+          step(i) = -F[i];
+        J.compute_lu_factorization();
+        J.solve(step);
+        double damping = 1.0;
+        for (;; damping *= 0.5)
+          {
+            if (damping < 1e-6)
+              throw std::runtime_error(
+                "Young-Laplace shooting: Newton stalled at |F| = " +
+                std::to_string(norm(F)));
+            auto x_new = x;
+            for (unsigned int j = 0; j < n; ++j)
+              x_new[first + j] += damping * step(j);
+            const auto F_new = residual(x_new);
+            if (norm(F_new) < (1.0 - 1e-4 * damping) * norm(F) ||
+                norm(F_new) < 1e-13)
+              {
+                x = x_new;
+                F = F_new;
+                break;
+              }
+          }
+      }
+    if (!(norm(F) <= 1e-11))
+      throw std::runtime_error("Young-Laplace shooting did not converge");
+    const Shot shot = shoot(x[0] * a, x[1] / a, x[2] * a, true);
+    return make_profile(shot, x[0] * a, x[1] / a, x[2] * a);
+  }
+
+  BridgeProfile
+  YoungLaplaceBridge::solve_for_midplane_radius(const double R1) const
+  {
+    // Continue in the contact angle from the cylinder (theta = 90°).
+    double P = 1.0 / R1, L = 0.5 * b;
+    const unsigned int n = std::ceil(std::abs(theta - 0.5 * PI) / (PI / 36));
+    BridgeProfile p;
+    for (unsigned int i = 1; i <= std::max(1u, n); ++i)
+      {
+        const double angle = 0.5 * PI + (theta - 0.5 * PI) * i / std::max(1u, n);
+        p = newton(R1, P, L, false, 0.0, angle);
+        P = p.P;
+        L = p.L;
+      }
+    return p;
+  }
+
+  BridgeProfile
+  YoungLaplaceBridge::solve_for_midplane_radius(const double         R1,
+                                                const BridgeProfile &g) const
+  {
+    return newton(R1, g.P, g.L, false, 0.0, theta);
+  }
+
+  BridgeProfile
+  YoungLaplaceBridge::solve_for_volume(const double V) const
+  {
+    double R1 = std::sqrt(V / (PI * b)), P = 1.0 / R1, L = 0.5 * b;
+    const unsigned int n = std::ceil(std::abs(theta - 0.5 * PI) / (PI / 36));
+    BridgeProfile p;
+    for (unsigned int i = 1; i <= std::max(1u, n); ++i)
+      {
+        const double angle = 0.5 * PI + (theta - 0.5 * PI) * i / std::max(1u, n);
+        p = newton(R1, P, L, true, V, angle);
+        R1 = p.R1;
+        P  = p.P;
+        L  = p.L;
+      }
+    return p;
+  }
+
+  BridgeProfile
+  YoungLaplaceBridge::solve_for_volume(const double         V,
+                                       const BridgeProfile &g) const
+  {
+    return newton(g.R1, g.P, g.L, true, V, theta);
+  }
+
+  double
+  YoungLaplaceBridge::antisymmetric_indicator(const BridgeProfile &p) const
+  {
+    const Shot   shot = shoot(p.R1, p.P, p.L, false);
+    const double f = shot.end[5], g = shot.end[6];
+    const double r = shot.end[0], psi = shot.end[2];
+    const double k_m = p.P - std::sin(psi) / r;
+    return g - k_m * std::cos(theta) / std::sin(theta) * f;
+  }
+
+  double
+  YoungLaplaceBridge::lowest_eigenvalue(const BridgeProfile &p,
+                                        const bool           symmetric,
+                                        const unsigned int   n_elements) const
+  {
+    // Profile quantities at arc length s by linear interpolation of nodes.
+    const unsigned int N = p.r.size() - 1;
+    const auto at = [&](const std::vector<double> &v, const double s) {
+      const double x = std::clamp(s / p.L * N, 0.0, double(N));
+      const unsigned int i = std::min<unsigned int>(N - 1, std::floor(x));
+      return v[i] + (x - i) * (v[i + 1] - v[i]);
+    };
+    const unsigned int n_nodes = n_elements + 1;
+    const double       h       = p.L / n_elements;
+    dealii::FullMatrix<double> K(n_nodes, n_nodes), M(n_nodes, n_nodes);
+    dealii::Vector<double>     c(n_nodes);
+    const double gauss[2] = {0.5 - 0.5 / std::sqrt(3.0), 0.5 + 0.5 / std::sqrt(3.0)};
+    for (unsigned int e = 0; e < n_elements; ++e)
+      for (const double xi : gauss)
+        {
+          const double s     = (e + xi) * h;
+          const double r     = at(p.r, s);
+          const double psi   = at(p.psi, s);
+          const double k_phi = std::sin(psi) / r, k_m = p.P - k_phi;
+          const double B2    = k_m * k_m + k_phi * k_phi;
+          const double w     = 0.5 * h * r; // weight times r
+          const double phi[2] = {1.0 - xi, xi}, dphi[2] = {-1.0 / h, 1.0 / h};
+          for (unsigned int i = 0; i < 2; ++i)
+            {
+              c(e + i) += w * phi[i];
+              for (unsigned int j = 0; j < 2; ++j)
+                {
+                  K(e + i, e + j) +=
+                    w * (dphi[i] * dphi[j] - B2 * phi[i] * phi[j]);
+                  M(e + i, e + j) += w * phi[i] * phi[j];
+                }
+            }
+        }
+    // Contact-line term of the second variation.
+    const double k_m_end = p.P - std::sin(p.psi.back()) / p.r.back();
+    K(n_elements, n_elements) -=
+      k_m_end * std::cos(theta) / std::sin(theta) * p.r.back();
+
+    // Basis Z of the admissible space: antisymmetric f vanish at s = 0;
+    // symmetric f satisfy c.f = 0 (fixed volume), eliminated through the
+    // node with the largest |c_j|.
+    const unsigned int         m = n_nodes - 1;
+    dealii::FullMatrix<double> Z(n_nodes, m);
+    if (symmetric)
+      {
+        unsigned int j = 0;
+        for (unsigned int i = 0; i < n_nodes; ++i)
+          if (std::abs(c(i)) > std::abs(c(j)))
+            j = i;
+        for (unsigned int i = 0, col = 0; i < n_nodes; ++i)
+          if (i != j)
+            {
+              Z(i, col) = 1.0;
+              Z(j, col) = -c(i) / c(j);
+              ++col;
+            }
+      }
+    else
+      for (unsigned int i = 1; i < n_nodes; ++i)
+        Z(i, i - 1) = 1.0;
+
+    dealii::FullMatrix<double> Kz(m, m), Mz(m, m);
+    Kz.triple_product(K, Z, Z, true, false);
+    Mz.triple_product(M, Z, Z, true, false);
+    dealii::LAPACKFullMatrix<double> A(m, m), B(m, m);
+    A = Kz;
+    B = Mz;
+    std::vector<dealii::Vector<double>> vectors(m, dealii::Vector<double>(m));
+    A.compute_generalized_eigenvalues_symmetric(B, vectors);
+    double lowest = std::numeric_limits<double>::infinity();
+    for (unsigned int i = 0; i < m; ++i)
+      lowest = std::min(lowest, A.eigenvalue(i).real());
+    return lowest;
+  }
+
+  StabilityLimit
+  YoungLaplaceBridge::stability_limit(const BridgeProfile &start) const
+  {
+    // March R1 down in steps; watch V(R1) for its minimum (fold) and the
+    // antisymmetric indicator for a sign change, whichever comes first.
+    const double  dR = 0.01 * start.R1;
+    BridgeProfile previous = start, current = start;
+    double        a_prev   = antisymmetric_indicator(start);
+    StabilityLimit limit;
+    for (unsigned int i = 1; i < 2000; ++i)
+      {
+        const double R1 = start.R1 - i * dR;
+        if (R1 <= 1e-3 * b)
+          throw std::runtime_error("stability limit not found");
+        BridgeProfile next;
+        try
+          {
+            next = solve_for_midplane_radius(R1, current);
+          }
+        catch (const std::exception &)
+          {
+            // Shooting lost the branch: refine the step from the last point.
+            next = solve_for_midplane_radius(R1);
+          }
+        const double a = antisymmetric_indicator(next);
+        if (a * a_prev <= 0.0)
+          {
+            // Secant/bisection on the indicator between current and next.
+            double lo = current.R1, hi = next.R1, f_lo = a_prev, f_hi = a;
+            BridgeProfile guess = current, mid;
+            for (unsigned int it = 0; it < 100 && std::abs(hi - lo) > 1e-12 * b; ++it)
+              {
+                double R = (f_lo * hi - f_hi * lo) / (f_lo - f_hi);
+                if (!(R < std::max(lo, hi) && R > std::min(lo, hi)) || it % 3 == 2)
+                  R = 0.5 * (lo + hi);
+                mid = solve_for_midplane_radius(R, guess);
+                const double f = antisymmetric_indicator(mid);
+                if (f * f_lo > 0)
+                  {
+                    lo   = R;
+                    f_lo = f;
+                  }
+                else
+                  {
+                    hi   = R;
+                    f_hi = f;
+                  }
+                guess = mid;
+              }
+            limit.profile = solve_for_midplane_radius(0.5 * (lo + hi), guess);
+            limit.mode    = "antisymmetric";
+            break;
+          }
+        if (next.volume >= current.volume && current.volume < previous.volume)
+          {
+            // Minimum of V(R1) bracketed by [next, previous]: golden section.
+            double lo = next.R1, hi = previous.R1;
+            const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+            BridgeProfile guess = current;
+            const auto V = [&](const double R) {
+              guess = solve_for_midplane_radius(R, guess);
+              return guess.volume;
+            };
+            double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
+            double V1 = V(x1), V2 = V(x2);
+            while (hi - lo > 1e-9 * b)
+              {
+                if (V1 < V2)
+                  {
+                    hi = x2;
+                    x2 = x1;
+                    V2 = V1;
+                    x1 = hi - g * (hi - lo);
+                    V1 = V(x1);
+                  }
+                else
+                  {
+                    lo = x1;
+                    x1 = x2;
+                    V1 = V2;
+                    x2 = lo + g * (hi - lo);
+                    V2 = V(x2);
+                  }
+              }
+            limit.profile = solve_for_midplane_radius(0.5 * (lo + hi), guess);
+            limit.mode    = "fold";
+            break;
+          }
+        previous = current;
+        current  = next;
+        a_prev   = a;
+      }
+    if (limit.mode.empty())
+      throw std::runtime_error("stability limit not found");
+    limit.volume = limit.profile.volume;
+    limit.R1     = limit.profile.R1;
+    return limit;
+  }
+} // namespace livebridge

@@ -1,0 +1,19 @@
+# Unit and verification tests (GoogleTest) plus command-line tests.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB LIVEBRIDGE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cc)
+add_executable(livebridge_tests ${LIVEBRIDGE_TEST_SOURCES})
+target_link_libraries(livebridge_tests livebridge_core GTest::gtest_main)
+deal_ii_setup_target(livebridge_tests)
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  target_compile_options(livebridge_tests PRIVATE -g0)
+endif()
+gtest_discover_tests(livebridge_tests
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+  DISCOVERY_TIMEOUT 60)
+
+add_test(NAME cli_bad_input
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:livebridge>
+          ${CMAKE_SOURCE_DIR}
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

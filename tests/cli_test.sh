@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# Bad input must give exit code 2, one line naming the parameter, and write
+# nothing. Usage: cli_test.sh LIVEBRIDGE SOURCE_DIR
+set -u
+exe=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+fail=0
+good=$src/prm/bridge.prm
+
+# expect_error "description" "pattern in stderr" args...
+expect_error() {
+  local what=$1 pattern=$2
+  shift 2
+  rm -rf out
+  "$exe" --output out "$@" >stdout 2>stderr
+  local rc=$?
+  local lines
+  lines=$(wc -l <stderr)
+  if [ "$rc" -ne 2 ]; then
+    echo "FAIL [$what]: exit code $rc, expected 2"; fail=1
+  elif ! grep -q -- "$pattern" stderr; then
+    echo "FAIL [$what]: message lacks '$pattern': $(cat stderr)"; fail=1
+  elif [ "$lines" -ne 1 ]; then
+    echo "FAIL [$what]: $lines lines on stderr, expected 1"; fail=1
+  elif [ -e out ]; then
+    echo "FAIL [$what]: output directory was created"; fail=1
+  else
+    echo "ok   [$what]: $(cat stderr)"
+  fi
+}
+
+printf 'subsection Geometry\n  set Aggregate radius = 100\n  set Bogus entry = 3\nend\n' >unknown.prm
+printf 'subsection Geometry\n  set Aggregate radius = abc\nend\n' >unparsable.prm
+printf 'subsection Geometry\n  set Compression ratio = 1.5\nend\n' >range.prm
+printf 'subsection Nonsense\n  set X = 1\nend\n' >section.prm
+printf 'subsection Geometry\n  set Aggregate radius = 100\n  set Plate gap = 250\nend\n' >gap.prm
+
+expect_error "missing file" "no_such.prm" no_such.prm
+expect_error "unknown parameter" "Bogus entry" unknown.prm
+expect_error "unparsable value" "Aggregate radius" unparsable.prm
+expect_error "out of range" "Compression ratio" range.prm
+expect_error "unknown section" "Nonsense" section.prm
+expect_error "gap above 2 R0" "Plate gap" gap.prm
+expect_error "--set unknown" "No entry with name" --set "Geometry/Nope=1" "$good"
+expect_error "--set out of range" "Contact angle" --set "Mechanics/Contact angle=200" "$good"
+expect_error "--set unparsable" "Doubling time" --set "Biology/Doubling time=fast" "$good"
+expect_error "--set bad form" "Section/Name=value" --set "Aggregate radius" "$good"
+expect_error "unknown option" "--frobnicate" --frobnicate "$good"
+expect_error "no file" "no parameter file" 
+
+# And good input works and writes the contract's files.
+rm -rf out
+if "$exe" --output out --set "Model/Level=ode" "$good" >stdout 2>stderr &&
+   [ -s out/timeseries.csv ] && [ -s out/summary.json ]; then
+  echo "ok   [good input runs]"
+else
+  echo "FAIL [good input runs]: $(cat stderr)"; fail=1
+fi
+"$exe" --print-parameters | grep -q "Aggregate radius" || { echo "FAIL [--print-parameters]"; fail=1; }
+"$exe" --version | grep -q "livebridge" || { echo "FAIL [--version]"; fail=1; }
+"$exe" --help | grep -q "usage" || { echo "FAIL [--help]"; fail=1; }
+exit $fail
