@@ -54,8 +54,10 @@ namespace livebridge
   double
   CylinderModel::grown_volume(const double t) const
   {
+    // R1 is linear on [0, T] and on [T, t]: integrate piece by piece.
+    const double t_early = std::min(t, biology.early_phase_duration);
     return biology.growth_rate() * 2.0 * PI * b * biology.proliferation_depth *
-           radius_integral(0.0, t);
+           (radius_integral(0.0, t_early) + radius_integral(t_early, t));
   }
 
   double

@@ -180,34 +180,41 @@ namespace livebridge
     // Unknowns: (R1, P, L) when the volume is fixed, else (P, L).
     const unsigned int first = fix_volume ? 0 : 1;
 
+    // The Jacobian of the last solve is reused (chord iterations) while it
+    // contracts the residual fast enough; along a quasi-static evolution
+    // consecutive solves are close, so most need no new Jacobian.
+    auto &cache = jacobian_cache[fix_volume ? 1 : 0];
     std::array<double, 3> F = residual(x);
     if (!std::isfinite(norm(F)))
       throw std::runtime_error("Young-Laplace shooting: initial guess fails");
+    bool fresh = false;
     for (unsigned int it = 0; it < 60 && norm(F) > 1e-13; ++it)
       {
-        dealii::LAPACKFullMatrix<double> J(n, n);
-        for (unsigned int j = 0; j < n; ++j)
+        if (!cache.valid)
           {
-            const double h = 1e-6 * std::max(1.0, std::abs(x[first + j]));
-            auto xp = x, xm = x;
-            xp[first + j] += h;
-            xm[first + j] -= h;
-            const auto Fp = residual(xp), Fm = residual(xm);
-            for (unsigned int i = 0; i < n; ++i)
-              J(i, j) = (Fp[i] - Fm[i]) / (2 * h);
+            cache.J.reinit(n, n);
+            for (unsigned int j = 0; j < n; ++j)
+              {
+                const double h = 1e-6 * std::max(1.0, std::abs(x[first + j]));
+                auto xp = x, xm = x;
+                xp[first + j] += h;
+                xm[first + j] -= h;
+                const auto Fp = residual(xp), Fm = residual(xm);
+                for (unsigned int i = 0; i < n; ++i)
+                  cache.J(i, j) = (Fp[i] - Fm[i]) / (2 * h);
+              }
+            cache.J.compute_lu_factorization();
+            cache.valid = true;
+            fresh       = true;
           }
         dealii::Vector<double> step(n);
         for (unsigned int i = 0; i < n; ++i)
           step(i) = -F[i];
-        J.compute_lu_factorization();
-        J.solve(step);
+        cache.J.solve(step);
         double damping = 1.0;
-        for (;; damping *= 0.5)
+        bool   accepted = false;
+        for (; damping >= 1e-6; damping *= 0.5)
           {
-            if (damping < 1e-6)
-              throw std::runtime_error(
-                "Young-Laplace shooting: Newton stalled at |F| = " +
-                std::to_string(norm(F)));
             auto x_new = x;
             for (unsigned int j = 0; j < n; ++j)
               x_new[first + j] += damping * step(j);
@@ -215,11 +222,26 @@ namespace livebridge
             if (norm(F_new) < (1.0 - 1e-4 * damping) * norm(F) ||
                 norm(F_new) < 1e-13)
               {
-                x = x_new;
-                F = F_new;
+                // A stale Jacobian that contracts slowly is replaced.
+                if (!fresh && norm(F_new) > 0.25 * norm(F))
+                  cache.valid = false;
+                x        = x_new;
+                F        = F_new;
+                accepted = true;
                 break;
               }
+            if (!fresh)
+              break; // retry with a fresh Jacobian before damping
           }
+        if (!accepted)
+          {
+            if (fresh)
+              throw std::runtime_error(
+                "Young-Laplace shooting: Newton stalled at |F| = " +
+                std::to_string(norm(F)));
+            cache.valid = false;
+          }
+        fresh = false;
       }
     if (!(norm(F) <= 1e-11))
       throw std::runtime_error("Young-Laplace shooting did not converge");
@@ -228,20 +250,48 @@ namespace livebridge
   }
 
   BridgeProfile
-  YoungLaplaceBridge::solve_for_midplane_radius(const double R1) const
+  YoungLaplaceBridge::continue_in_angle(double     R1,
+                                        double     P,
+                                        double     L,
+                                        const bool fix_volume,
+                                        const double V) const
   {
-    // Continue in the contact angle from the cylinder (theta = 90°).
-    double P = 1.0 / R1, L = 0.5 * b;
-    const unsigned int n = std::ceil(std::abs(theta - 0.5 * PI) / (PI / 36));
+    // From the cylinder (theta = 90°) to theta in angle steps of at most
+    // 5°, halved whenever Newton fails.
+    double        angle = 0.5 * PI, step = (theta - angle);
+    const double  max_step = PI / 36;
     BridgeProfile p;
-    for (unsigned int i = 1; i <= std::max(1u, n); ++i)
+    bool          done = false;
+    if (std::abs(step) > max_step)
+      step = std::copysign(max_step, step);
+    while (!done)
       {
-        const double angle = 0.5 * PI + (theta - 0.5 * PI) * i / std::max(1u, n);
-        p = newton(R1, P, L, false, 0.0, angle);
-        P = p.P;
-        L = p.L;
+        const double target = std::abs(theta - angle) <= std::abs(step) ?
+                                theta :
+                                angle + step;
+        try
+          {
+            p     = newton(R1, P, L, fix_volume, V, target);
+            angle = target;
+            R1    = p.R1;
+            P     = p.P;
+            L     = p.L;
+            done  = (target == theta);
+          }
+        catch (const std::runtime_error &)
+          {
+            step *= 0.5;
+            if (std::abs(step) < 1e-4)
+              throw;
+          }
       }
     return p;
+  }
+
+  BridgeProfile
+  YoungLaplaceBridge::solve_for_midplane_radius(const double R1) const
+  {
+    return continue_in_angle(R1, 1.0 / R1, 0.5 * b, false, 0.0);
   }
 
   BridgeProfile
@@ -254,18 +304,8 @@ namespace livebridge
   BridgeProfile
   YoungLaplaceBridge::solve_for_volume(const double V) const
   {
-    double R1 = std::sqrt(V / (PI * b)), P = 1.0 / R1, L = 0.5 * b;
-    const unsigned int n = std::ceil(std::abs(theta - 0.5 * PI) / (PI / 36));
-    BridgeProfile p;
-    for (unsigned int i = 1; i <= std::max(1u, n); ++i)
-      {
-        const double angle = 0.5 * PI + (theta - 0.5 * PI) * i / std::max(1u, n);
-        p = newton(R1, P, L, true, V, angle);
-        R1 = p.R1;
-        P  = p.P;
-        L  = p.L;
-      }
-    return p;
+    const double R1 = std::sqrt(V / (PI * b));
+    return continue_in_angle(R1, 1.0 / R1, 0.5 * b, true, V);
   }
 
   BridgeProfile
@@ -368,97 +408,90 @@ namespace livebridge
   StabilityLimit
   YoungLaplaceBridge::stability_limit(const BridgeProfile &start) const
   {
-    // March R1 down in steps; watch V(R1) for its minimum (fold) and the
-    // antisymmetric indicator for a sign change, whichever comes first.
-    const double  dR = 0.01 * start.R1;
-    BridgeProfile previous = start, current = start;
-    double        a_prev   = antisymmetric_indicator(start);
+    // March R1 down the family and watch two functions of R1 whose sign
+    // changes mark a zero eigenvalue of the second variation: dV/dR1
+    // (symmetric mode, at a fold of V) and the antisymmetric indicator.
+    // Whichever changes sign first (largest R1) is the limit.
+    BridgeProfile guess = start;
+    const auto    at    = [&](const double R) {
+      guess = solve_for_midplane_radius(R, guess);
+      return guess;
+    };
+    const auto volume_slope = [&](const double R) {
+      const double delta = 1e-5 * R;
+      const double V_plus = at(R + delta).volume;
+      const double V_minus = at(R - delta).volume;
+      at(R);
+      return (V_plus - V_minus) / (2 * delta);
+    };
+    const auto antisymmetric = [&](const double R) {
+      return antisymmetric_indicator(at(R));
+    };
+    // Illinois-type regula falsi between R values with opposite signs.
+    const auto root = [&](const auto &f, double lo, double hi, double f_lo,
+                          double f_hi) {
+      for (unsigned int it = 0; it < 200 && std::abs(hi - lo) > 1e-11 * b;
+           ++it)
+        {
+          double R = (f_lo * hi - f_hi * lo) / (f_lo - f_hi);
+          if (!(R > std::min(lo, hi) && R < std::max(lo, hi)) || it % 4 == 3)
+            R = 0.5 * (lo + hi);
+          const double f_R = f(R);
+          if (f_R * f_lo > 0)
+            {
+              lo   = R;
+              f_lo = f_R;
+            }
+          else
+            {
+              hi   = R;
+              f_hi = f_R;
+            }
+        }
+      return 0.5 * (lo + hi);
+    };
+
+    const double dR      = 0.01 * start.R1;
+    double       R_prev  = start.R1;
+    double       a_prev  = antisymmetric(R_prev);
+    double       d_prev  = volume_slope(R_prev);
+    if (d_prev <= 0)
+      throw std::runtime_error("stability_limit: start is not on the "
+                               "stable branch (dV/dR1 <= 0)");
+    BridgeProfile  at_prev = guess;
     StabilityLimit limit;
-    for (unsigned int i = 1; i < 2000; ++i)
+    for (unsigned int i = 1;; ++i)
       {
-        const double R1 = start.R1 - i * dR;
-        if (R1 <= 1e-3 * b)
+        const double R = start.R1 - i * dR;
+        if (R <= 1e-3 * b || i > 5000)
           throw std::runtime_error("stability limit not found");
-        BridgeProfile next;
-        try
+        const double a = antisymmetric(R);
+        const double d = volume_slope(R);
+        const bool anti_event = a * a_prev <= 0;
+        const bool fold_event = d * d_prev <= 0;
+        if (anti_event || fold_event)
           {
-            next = solve_for_midplane_radius(R1, current);
-          }
-        catch (const std::exception &)
-          {
-            // Shooting lost the branch: refine the step from the last point.
-            next = solve_for_midplane_radius(R1);
-          }
-        const double a = antisymmetric_indicator(next);
-        if (a * a_prev <= 0.0)
-          {
-            // Secant/bisection on the indicator between current and next.
-            double lo = current.R1, hi = next.R1, f_lo = a_prev, f_hi = a;
-            BridgeProfile guess = current, mid;
-            for (unsigned int it = 0; it < 100 && std::abs(hi - lo) > 1e-12 * b; ++it)
+            double R_anti = -1, R_fold = -1;
+            if (anti_event)
               {
-                double R = (f_lo * hi - f_hi * lo) / (f_lo - f_hi);
-                if (!(R < std::max(lo, hi) && R > std::min(lo, hi)) || it % 3 == 2)
-                  R = 0.5 * (lo + hi);
-                mid = solve_for_midplane_radius(R, guess);
-                const double f = antisymmetric_indicator(mid);
-                if (f * f_lo > 0)
-                  {
-                    lo   = R;
-                    f_lo = f;
-                  }
-                else
-                  {
-                    hi   = R;
-                    f_hi = f;
-                  }
-                guess = mid;
+                guess  = at_prev;
+                R_anti = root(antisymmetric, R_prev, R, a_prev, a);
               }
-            limit.profile = solve_for_midplane_radius(0.5 * (lo + hi), guess);
-            limit.mode    = "antisymmetric";
+            if (fold_event)
+              {
+                guess  = at_prev;
+                R_fold = root(volume_slope, R_prev, R, d_prev, d);
+              }
+            limit.mode    = R_fold > R_anti ? "fold" : "antisymmetric";
+            guess         = at_prev;
+            limit.profile = at(std::max(R_fold, R_anti));
             break;
           }
-        if (next.volume >= current.volume && current.volume < previous.volume)
-          {
-            // Minimum of V(R1) bracketed by [next, previous]: golden section.
-            double lo = next.R1, hi = previous.R1;
-            const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-            BridgeProfile guess = current;
-            const auto V = [&](const double R) {
-              guess = solve_for_midplane_radius(R, guess);
-              return guess.volume;
-            };
-            double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
-            double V1 = V(x1), V2 = V(x2);
-            while (hi - lo > 1e-9 * b)
-              {
-                if (V1 < V2)
-                  {
-                    hi = x2;
-                    x2 = x1;
-                    V2 = V1;
-                    x1 = hi - g * (hi - lo);
-                    V1 = V(x1);
-                  }
-                else
-                  {
-                    lo = x1;
-                    x1 = x2;
-                    V1 = V2;
-                    x2 = lo + g * (hi - lo);
-                    V2 = V(x2);
-                  }
-              }
-            limit.profile = solve_for_midplane_radius(0.5 * (lo + hi), guess);
-            limit.mode    = "fold";
-            break;
-          }
-        previous = current;
-        current  = next;
-        a_prev   = a;
+        R_prev  = R;
+        a_prev  = a;
+        d_prev  = d;
+        at_prev = guess;
       }
-    if (limit.mode.empty())
-      throw std::runtime_error("stability limit not found");
     limit.volume = limit.profile.volume;
     limit.R1     = limit.profile.R1;
     return limit;

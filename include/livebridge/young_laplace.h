@@ -1,5 +1,7 @@
 #pragma once
 
+#include <deal.II/lac/lapack_full_matrix.h>
+
 #include <array>
 #include <string>
 #include <vector>
@@ -67,7 +69,7 @@ namespace livebridge
      * @param n_steps RK4 steps per half meridian
      */
     YoungLaplaceBridge(double plate_gap, double contact_angle,
-                       unsigned int n_steps = 1600);
+                       unsigned int n_steps = 400);
 
     /** Equilibrium with mid-plane radius R1 (a point of the family). */
     BridgeProfile
@@ -128,11 +130,22 @@ namespace livebridge
     BridgeProfile
     make_profile(const Shot &shot, double R1, double P, double L) const;
     BridgeProfile
+    continue_in_angle(double R1, double P, double L, bool fix_volume,
+                      double V) const;
+    BridgeProfile
     newton(double R1, double P, double L, bool fix_volume, double V,
            double angle) const;
 
     const double       b;
     const double       theta;
     const unsigned int n_steps;
+
+    /** LU-factorised Jacobians of the last Newton solves (R1 fixed / V fixed). */
+    struct JacobianCache
+    {
+      dealii::LAPACKFullMatrix<double> J;
+      bool                             valid = false;
+    };
+    mutable std::array<JacobianCache, 2> jacobian_cache;
   };
 } // namespace livebridge

@@ -1,0 +1,221 @@
+#pragma once
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/point.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_vector.h>
+
+#include <array>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace livebridge
+{
+  namespace phase_field
+  {
+    /** Boundary ids of the phase-field domain (also the gmsh physical tags). */
+    namespace boundary
+    {
+      constexpr dealii::types::boundary_id bottom_plate = 1;
+      constexpr dealii::types::boundary_id top_plate    = 2;
+      constexpr dealii::types::boundary_id outer_wall   = 3;
+      constexpr dealii::types::boundary_id axis         = 4;
+    } // namespace boundary
+
+    /**
+     * Everything the Cahn-Hilliard core needs, in the code's units (µm, h,
+     * mN/m), already derived from the scene (tissue: A = 6 sigma/eps,
+     * kappa = 3 sigma eps, wells 0 and 1).
+     */
+    struct CahnHilliardSettings
+    {
+      // geometry
+      bool         axisymmetric = true; ///< dim = 2: (r,z) with r-weights
+      double       plate_gap     = 1.0; ///< b: plates at z = -b/2, +b/2
+      double       domain_radius = 1.0; ///< R: truncation radius
+      std::string  mesh_file;           ///< empty: GridGenerator
+      unsigned int coarse_cells_across_gap = 1;
+      unsigned int min_level = 2, max_level = 4;
+      double       refinement_threshold = 1e-3;
+      // model: f = A (phi-ca)^2 (cb-phi)^2, kappa/2 |grad phi|^2
+      double       A = 1, c_alpha = 0, c_beta = 1, kappa = 1, mobility = 1;
+      double       epsilon = 1; ///< interface width used for the IC profile
+      /** Wetting energy f_w = -sigma cos(theta) s^2 (3 - 2 s),
+       *  s = (phi-ca)/(cb-ca), on both plates; off when wetting = false. */
+      bool         wetting   = false;
+      double       sigma     = 0, cos_theta = 0;
+      /** Contact-line mobility Gamma_w; 0: static wetting condition. */
+      double       contact_line_mobility = 0;
+      unsigned int degree = 1;
+      std::string  linear_solver = "direct";
+      double       newton_tolerance = 1e-9;
+      unsigned int max_newton       = 12;
+    };
+
+    /** Result of one attempted time step. */
+    struct StepInfo
+    {
+      bool         converged         = false;
+      unsigned int newton_iterations = 0;
+      unsigned int linear_iterations = 0;
+      double       residual          = 0;
+    };
+
+    /** Shape measures of the phi = 1/2 surface (DESIGN.md §5), all ranks. */
+    struct ShapeMeasures
+    {
+      std::optional<double> R1, R_neck, R2, r_contact_top, r_contact_bottom;
+      /** (r, z) points of the phi = 1/2 contour (2D only). */
+      std::vector<std::array<double, 2>> contour;
+    };
+
+    /**
+     * Mixed (phi, mu) Cahn-Hilliard equation
+     *   d phi/dt = div(M grad mu),
+     *   mu = f'(phi) - kappa Lap phi,
+     * with M grad mu . n = 0 everywhere, kappa d_n phi = 0 on the outer wall
+     * and the axis, and on the plates the wetting condition
+     *   kappa d_n phi + f_w'(phi) + (1/Gamma_w) d phi/dt = 0.
+     * Time discretisation: first-order convex splitting (Eyre): the quartic
+     * part of f (in psi = phi - (ca+cb)/2: A psi^4) and the wetting energy
+     * plus a stabiliser are implicit (Newton), the concave parts explicit,
+     * so F(phi^{n+1}) <= F(phi^n) for every dt (docs/numerics.md).
+     * In axisymmetric mode every integral carries the weight r (x = r,
+     * y = z); reported volumes and energies include the 2 pi.
+     */
+    template <int dim>
+    class CahnHilliard
+    {
+    public:
+      using Vector = dealii::TrilinosWrappers::MPI::Vector;
+
+      CahnHilliard(const MPI_Comm comm, const CahnHilliardSettings &settings);
+
+      /** Coarse mesh refined globally to min_level, DoFs distributed. */
+      void
+      make_mesh();
+
+      /**
+       * Interpolate phi0 (mu = 0), refining at the interface up to
+       * max_level and interpolating again on every new mesh.
+       */
+      void
+      set_initial_condition(const dealii::Function<dim> &phi0);
+
+      /**
+       * One convex-splitting step of size dt from the current state
+       * (phi^n, mu^n). On success the new state is current and the old one
+       * kept for error estimates; on failure the state is unchanged.
+       */
+      StepInfo
+      step(double dt);
+
+      /** Replace the new state by the old one (reject the last step). */
+      void
+      reject_step();
+
+      /** Refine at the interface, coarsen elsewhere, transfer phi^n,
+       *  phi^{n-1}; restores the volume exactly (see docs/numerics.md). */
+      void
+      adapt_mesh();
+
+      /** int phi (x 2 pi in axisymmetric mode). */
+      double
+      volume() const;
+      /** Free energy F (x 2 pi in axisymmetric mode). */
+      double
+      energy() const;
+      /** max |phi - phi_old| over the owned DoFs of phi (all ranks). */
+      double
+      max_change() const;
+      /** max |phi - phi_pred|, phi_pred from linear extrapolation. */
+      double
+      max_deviation_from_extrapolation(double dt, double dt_old) const;
+      ShapeMeasures
+      shape_measures() const;
+
+      /** Write solution_NNNN.vtu/.pvtu into directory; returns the pvtu name. */
+      std::string
+      write_output(const std::string &directory, unsigned int counter,
+                   double time) const;
+
+      /** L2 error of component c (0 phi, 1 mu), r-weighted in
+       *  axisymmetric mode (without 2 pi). */
+      double
+      l2_error(const dealii::Function<dim> &exact, unsigned int component) const;
+
+      /** Optional manufactured sources g_phi, g_mu added to the phi and mu
+       *  equations: d phi/dt - div(M grad mu) = g_phi, mu - f' + kappa Lap
+       *  phi = g_mu (only for verification). */
+      std::function<double(const dealii::Point<dim> &)> source_phi, source_mu;
+
+      unsigned int
+      n_cells() const
+      {
+        return triangulation.n_global_active_cells();
+      }
+      unsigned int
+      n_dofs() const
+      {
+        return dof_handler.n_dofs();
+      }
+      unsigned int
+      n_levels() const
+      {
+        return triangulation.n_global_levels();
+      }
+      /** Smallest cell diameter on the finest level (global). */
+      double
+      min_cell_size() const;
+      const Vector &
+      current_solution() const
+      {
+        return solution;
+      }
+      MPI_Comm
+      communicator() const
+      {
+        return mpi_communicator;
+      }
+
+    private:
+      void
+      setup_dofs();
+      void
+      assemble_newton_system(double dt);
+      void
+      solve_linear(Vector &update);
+      /** Mark cells for refinement (interface band) and coarsening. */
+      bool
+      mark_cells();
+      /** Weight of a quadrature point: r in axisymmetric mode, else 1. */
+      double
+      weight(const dealii::Point<dim> &p) const
+      {
+        return settings.axisymmetric ? p[0] : 1.0;
+      }
+      double
+      geometric_factor() const;
+
+      MPI_Comm                                  mpi_communicator;
+      CahnHilliardSettings                      settings;
+      dealii::parallel::distributed::Triangulation<dim> triangulation;
+      dealii::FESystem<dim>                     fe;
+      dealii::DoFHandler<dim>                   dof_handler;
+      dealii::IndexSet                          locally_owned, locally_relevant;
+      dealii::AffineConstraints<double>         constraints;
+      dealii::TrilinosWrappers::SparseMatrix    system_matrix;
+      Vector                                    system_rhs;
+      /** Ghosted: current (n+1 after a step), old (n), older (n-1). */
+      Vector solution, old_solution, older_solution;
+      bool   has_older = false;
+    };
+  } // namespace phase_field
+} // namespace livebridge

@@ -1,0 +1,86 @@
+#pragma once
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <string>
+
+namespace livebridge
+{
+  class SceneParameters;
+
+  namespace phase_field
+  {
+    /**
+     * Parameters of the phase-field level (DESIGN.md §3-4) that no other
+     * module owns: the Cahn-Hilliard model ("Phase field"), the mesh
+     * ("Mesh"), the time stepping ("Phase field/Time stepping"), the initial
+     * state ("Initial condition") and the contact-line friction
+     * ("Mechanics/Contact line mobility"). Units: µm, h, mN/m.
+     */
+    struct PhaseFieldParameters
+    {
+      // --- Phase field ---
+      /** "tissue" (A, kappa from sigma, epsilon) or "double well" (A, kappa). */
+      std::string free_energy = "tissue";
+      /** Interface width epsilon [µm] (tissue free energy). */
+      double interface_width = 4.0;
+      /** Constant mobility M [µm^3/(h mN/m)] (tissue) or [model units]. */
+      double mobility = 10.0;
+      /** Double well height A [energy/volume] (double well free energy). */
+      double well_height = 5.0;
+      /** Wells c_alpha, c_beta (double well free energy). */
+      double c_alpha = 0.3, c_beta = 0.7;
+      /** Gradient energy coefficient kappa (double well free energy). */
+      double gradient_coefficient = 2.0;
+      /** Polynomial degree p of both FE_Q fields. */
+      unsigned int degree = 1;
+      /** "direct" (Amesos KLU) or "mumps" (Amesos MUMPS, distributed). */
+      std::string linear_solver = "direct";
+
+      // --- Mechanics (contact-line friction) ---
+      /** Contact-line mobility Gamma_w [1/(h mN/m)]; 0: static wetting. */
+      double contact_line_mobility = 0.0;
+
+      // --- Mesh ---
+      /** Optional gmsh mesh file; empty: GridGenerator slab. */
+      std::string mesh_file = "";
+      /** Coarse cells across the gap (GridGenerator slab). */
+      unsigned int coarse_cells_across_gap = 1;
+      /** Minimum refinement level (far from the interface). */
+      unsigned int min_level = 2;
+      /** Maximum refinement level at the interface; 0: automatic. */
+      unsigned int max_level = 0;
+      /** Cells wanted across 2 epsilon (automatic max level). */
+      double cells_per_interface = 4.0;
+      /** Steps between mesh adaptations; 0: never adapt. */
+      unsigned int refinement_interval = 5;
+      /** phi(1-phi) above which a cell is in the interface band. */
+      double refinement_threshold = 1.0e-3;
+
+      // --- Time stepping ---
+      double initial_dt           = 1.0e-3;
+      double min_dt               = 1.0e-8;
+      double max_dt               = 1.0;
+      double tolerance            = 1.0e-3;
+      double newton_tolerance     = 1.0e-9;
+      unsigned int max_newton     = 12;
+      /** Stop when max |phi^{n+1}-phi^n|/dt falls below this [1/h] (0: never). */
+      double steady_state_rate = 0.0;
+      /** Maximum number of time steps (0: unlimited). */
+      unsigned int max_steps = 0;
+
+      // --- Initial condition ---
+      /** compressed sphere | cylinder | sessile cap | cosine | constant */
+      std::string shape = "compressed sphere";
+      /** Relative amplitude of a cos(2 pi z / b) perturbation of a cylinder. */
+      double perturbation = 0.0;
+      /** Initial contact angle of a sessile cap [degrees]. */
+      double cap_angle = 90.0;
+      /** Mean value and amplitude of the cosine field (PFHub 1). */
+      double cosine_mean = 0.5, cosine_amplitude = 0.01;
+
+      void
+      declare(dealii::ParameterHandler &prm);
+    };
+  } // namespace phase_field
+} // namespace livebridge

@@ -1,0 +1,427 @@
+/**
+ * Cahn-Hilliard core, part 3: integrals (volume, energy, errors), shape
+ * measures of the phi = 1/2 surface and graphical output.
+ */
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/utilities.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/numerics/data_out.h>
+#include <deal.II/numerics/vector_tools.h>
+
+#include <livebridge/observables.h>
+#include <livebridge/phase_field/cahn_hilliard.h>
+
+#include <cmath>
+
+namespace livebridge
+{
+  namespace phase_field
+  {
+    using namespace dealii;
+
+    template <int dim>
+    double
+    CahnHilliard<dim>::volume() const
+    {
+      const QGauss<dim> quadrature(fe.degree + 1);
+      FEValues<dim>     fe_values(fe,
+                              quadrature,
+                              update_values | update_quadrature_points |
+                                update_JxW_values);
+      std::vector<double> phi(quadrature.size());
+      const FEValuesExtractors::Scalar phi_x(0);
+      double                           V = 0;
+      for (const auto &cell : dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            fe_values.reinit(cell);
+            fe_values[phi_x].get_function_values(solution, phi);
+            for (unsigned int q = 0; q < quadrature.size(); ++q)
+              V += phi[q] * weight(fe_values.quadrature_point(q)) *
+                   fe_values.JxW(q);
+          }
+      return geometric_factor() * Utilities::MPI::sum(V, mpi_communicator);
+    }
+
+    template <int dim>
+    double
+    CahnHilliard<dim>::energy() const
+    {
+      const QGauss<dim>     quadrature(fe.degree + 2);
+      const QGauss<dim - 1> face_quadrature(fe.degree + 2);
+      FEValues<dim>         fe_values(fe,
+                              quadrature,
+                              update_values | update_gradients |
+                                update_quadrature_points | update_JxW_values);
+      FEFaceValues<dim>     fe_face(fe,
+                                face_quadrature,
+                                update_values | update_quadrature_points |
+                                  update_JxW_values);
+      std::vector<double>              phi(quadrature.size());
+      std::vector<Tensor<1, dim>>      grad(quadrature.size());
+      std::vector<double>              fphi(face_quadrature.size());
+      const FEValuesExtractors::Scalar phi_x(0);
+      const double ca = settings.c_alpha, cb = settings.c_beta;
+      double       F = 0;
+      for (const auto &cell : dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            fe_values.reinit(cell);
+            fe_values[phi_x].get_function_values(solution, phi);
+            fe_values[phi_x].get_function_gradients(solution, grad);
+            for (unsigned int q = 0; q < quadrature.size(); ++q)
+              {
+                const double a = (phi[q] - ca) * (cb - phi[q]);
+                F += (settings.A * a * a +
+                      0.5 * settings.kappa * grad[q].norm_square()) *
+                     weight(fe_values.quadrature_point(q)) * fe_values.JxW(q);
+              }
+            if (settings.wetting)
+              for (const auto f : cell->face_indices())
+                if (cell->face(f)->at_boundary() &&
+                    (cell->face(f)->boundary_id() == boundary::bottom_plate ||
+                     cell->face(f)->boundary_id() == boundary::top_plate))
+                  {
+                    fe_face.reinit(cell, f);
+                    fe_face[phi_x].get_function_values(solution, fphi);
+                    for (unsigned int q = 0; q < face_quadrature.size(); ++q)
+                      {
+                        const double s = (fphi[q] - ca) / (cb - ca);
+                        F += -settings.sigma * settings.cos_theta * s * s *
+                             (3 - 2 * s) *
+                             weight(fe_face.quadrature_point(q)) *
+                             fe_face.JxW(q);
+                      }
+                  }
+          }
+      return geometric_factor() * Utilities::MPI::sum(F, mpi_communicator);
+    }
+
+    namespace
+    {
+      /** Apply op(k, global index) to every owned DoF of phi. */
+      template <int dim, typename Op>
+      void
+      for_owned_phi_dofs(const DoFHandler<dim> &dof, const IndexSet &owned,
+                         Op op)
+      {
+        std::vector<bool> seen(owned.n_elements(), false);
+        const auto       &fe = dof.get_fe();
+        std::vector<types::global_dof_index> idx(fe.n_dofs_per_cell());
+        for (const auto &cell : dof.active_cell_iterators())
+          if (cell->is_locally_owned())
+            {
+              cell->get_dof_indices(idx);
+              for (unsigned int k = 0; k < idx.size(); ++k)
+                if (owned.is_element(idx[k]) &&
+                    fe.system_to_component_index(k).first == 0)
+                  {
+                    const auto local = owned.index_within_set(idx[k]);
+                    if (!seen[local])
+                      {
+                        seen[local] = true;
+                        op(idx[k]);
+                      }
+                  }
+            }
+      }
+    } // namespace
+
+    template <int dim>
+    double
+    CahnHilliard<dim>::max_change() const
+    {
+      double m = 0;
+      for_owned_phi_dofs(dof_handler, locally_owned, [&](const auto i) {
+        m = std::max(m, std::abs(solution[i] - old_solution[i]));
+      });
+      return Utilities::MPI::max(m, mpi_communicator);
+    }
+
+    template <int dim>
+    double
+    CahnHilliard<dim>::max_deviation_from_extrapolation(
+      const double dt, const double dt_old) const
+    {
+      double m = 0;
+      for_owned_phi_dofs(dof_handler, locally_owned, [&](const auto i) {
+        const double pred =
+          old_solution[i] +
+          (has_older ? dt / dt_old * (old_solution[i] - older_solution[i]) :
+                       0.0);
+        m = std::max(m, std::abs(solution[i] - pred));
+      });
+      return Utilities::MPI::max(m, mpi_communicator);
+    }
+
+    template <int dim>
+    double
+    CahnHilliard<dim>::l2_error(const Function<dim> &exact,
+                                const unsigned int   component) const
+    {
+      const QGauss<dim> quadrature(fe.degree + 2);
+      FEValues<dim>     fe_values(fe,
+                              quadrature,
+                              update_values | update_quadrature_points |
+                                update_JxW_values);
+      std::vector<double>              u(quadrature.size());
+      const FEValuesExtractors::Scalar x(component);
+      double                           e = 0;
+      for (const auto &cell : dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            fe_values.reinit(cell);
+            fe_values[x].get_function_values(solution, u);
+            for (unsigned int q = 0; q < quadrature.size(); ++q)
+              {
+                const auto  &p = fe_values.quadrature_point(q);
+                const double d = u[q] - exact.value(p);
+                e += d * d * weight(p) * fe_values.JxW(q);
+              }
+          }
+      return std::sqrt(Utilities::MPI::sum(e, mpi_communicator));
+    }
+
+    namespace
+    {
+      /** phi = 1/2 crossings in 2D: points and segments by marching squares
+       *  on the (p+1)^2 support-point grid of each cell. */
+      struct Contour2D
+      {
+        std::vector<std::array<double, 2>> points;
+        std::vector<std::array<double, 4>> segments;
+      };
+
+      Contour2D
+      extract_contour(const DoFHandler<2> &dof, const TrilinosWrappers::MPI::Vector &u,
+                      const double level)
+      {
+        Contour2D          c;
+        const unsigned int p = dof.get_fe().degree;
+        std::vector<Point<2>> unit;
+        for (unsigned int j = 0; j <= p; ++j)
+          for (unsigned int i = 0; i <= p; ++i)
+            unit.emplace_back(double(i) / p, double(j) / p);
+        const Quadrature<2>              q(unit);
+        FEValues<2>                      fe_values(dof.get_fe(),
+                              q,
+                              update_values | update_quadrature_points);
+        std::vector<double>              v(unit.size());
+        const FEValuesExtractors::Scalar phi_x(0);
+        for (const auto &cell : dof.active_cell_iterators())
+          if (cell->is_locally_owned())
+            {
+              fe_values.reinit(cell);
+              fe_values[phi_x].get_function_values(u, v);
+              for (unsigned int j = 0; j < p; ++j)
+                for (unsigned int i = 0; i < p; ++i)
+                  {
+                    const unsigned int corner[4] = {j * (p + 1) + i,
+                                                    j * (p + 1) + i + 1,
+                                                    (j + 1) * (p + 1) + i + 1,
+                                                    (j + 1) * (p + 1) + i};
+                    std::vector<std::array<double, 2>> cross;
+                    for (unsigned int e = 0; e < 4; ++e)
+                      {
+                        const unsigned int a = corner[e], b = corner[(e + 1) % 4];
+                        const double       fa = v[a] - level, fb = v[b] - level;
+                        if ((fa < 0) != (fb < 0))
+                          {
+                            const double    t  = fa / (fa - fb);
+                            const Point<2> &pa = fe_values.quadrature_point(a);
+                            const Point<2> &pb = fe_values.quadrature_point(b);
+                            const Point<2>  x  = pa + t * (pb - pa);
+                            cross.push_back({x[0], x[1]});
+                          }
+                      }
+                    for (const auto &x : cross)
+                      c.points.push_back(x);
+                    for (unsigned int k = 0; k + 1 < cross.size(); k += 2)
+                      c.segments.push_back(
+                        {cross[k][0], cross[k][1], cross[k + 1][0], cross[k + 1][1]});
+                  }
+            }
+        return c;
+      }
+
+      std::vector<double>
+      flatten(const std::vector<std::array<double, 2>> &a)
+      {
+        std::vector<double> f;
+        for (const auto &x : a)
+          f.insert(f.end(), x.begin(), x.end());
+        return f;
+      }
+      std::vector<double>
+      flatten(const std::vector<std::array<double, 4>> &a)
+      {
+        std::vector<double> f;
+        for (const auto &x : a)
+          f.insert(f.end(), x.begin(), x.end());
+        return f;
+      }
+
+      /** Outermost r of the contour segments at height z (or none). */
+      std::optional<double>
+      radius_at(const std::vector<double> &seg, const double z)
+      {
+        std::optional<double> r;
+        for (std::size_t k = 0; k + 3 < seg.size(); k += 4)
+          {
+            const double r0 = seg[k], z0 = seg[k + 1], r1 = seg[k + 2],
+                         z1 = seg[k + 3];
+            if ((z0 - z) * (z1 - z) <= 0 && z0 != z1)
+              {
+                const double x = r0 + (z - z0) / (z1 - z0) * (r1 - r0);
+                r              = r ? std::max(*r, x) : x;
+              }
+          }
+        return r;
+      }
+    } // namespace
+
+    template <int dim>
+    ShapeMeasures
+    CahnHilliard<dim>::shape_measures() const
+    {
+      ShapeMeasures m;
+      const double  level = 0.5 * (settings.c_alpha + settings.c_beta);
+      const double  b     = settings.plate_gap;
+      if constexpr (dim == 2)
+        {
+          const Contour2D c = extract_contour(dof_handler, solution, level);
+          std::vector<double> pts, seg;
+          for (const auto &part :
+               Utilities::MPI::all_gather(mpi_communicator, flatten(c.points)))
+            pts.insert(pts.end(), part.begin(), part.end());
+          for (const auto &part :
+               Utilities::MPI::all_gather(mpi_communicator, flatten(c.segments)))
+            seg.insert(seg.end(), part.begin(), part.end());
+          for (std::size_t k = 0; k + 1 < pts.size(); k += 2)
+            m.contour.push_back({pts[k], pts[k + 1]});
+          // r is |x| in cartesian mode (the right half of a planar bridge)
+          if (!settings.axisymmetric)
+            {
+              for (std::size_t k = 0; k < seg.size(); k += 2)
+                seg[k] = std::abs(seg[k]);
+              for (auto &x : m.contour)
+                x[0] = std::abs(x[0]);
+            }
+          m.R1 = radius_at(seg, 0.0);
+          const double tol = 1e-9 * b;
+          for (const auto &x : m.contour)
+            {
+              if (x[1] >= b / 2 - tol)
+                m.r_contact_top =
+                  m.r_contact_top ? std::max(*m.r_contact_top, x[0]) : x[0];
+              if (x[1] <= -b / 2 + tol)
+                m.r_contact_bottom = m.r_contact_bottom ?
+                                       std::max(*m.r_contact_bottom, x[0]) :
+                                       x[0];
+            }
+          // neck: smallest outermost radius over z (plates included)
+          const unsigned int    nz = 200;
+          std::optional<double> neck;
+          for (unsigned int k = 0; k <= nz; ++k)
+            {
+              const double z = -b / 2 + b * (k == 0 ? 1e-6 : k == nz ? 1 - 1e-6 :
+                                                                        double(k) / nz);
+              const auto r = radius_at(seg, z);
+              if (r)
+                neck = neck ? std::min(*neck, *r) : *r;
+            }
+          m.R_neck = neck;
+          if (m.R1 && *m.R1 > 0)
+            {
+              std::vector<std::array<double, 2>> mid;
+              for (const auto &x : m.contour)
+                if (std::abs(x[1]) <= 0.25 * b && x[0] > 0.5 * *m.R1)
+                  mid.push_back(x);
+              if (mid.size() >= 3)
+                m.R2 = signed_meniscus_radius(mid, *m.R1);
+            }
+        }
+      else
+        {
+          // 3D: radius of the disk of equal area, sqrt(int phi dA / pi), on
+          // the mid-plane (cells straddling z = 0, z-affine cells) and plates.
+          const QGauss<dim - 1> face_q(fe.degree + 2);
+          FEFaceValues<dim>     fe_face(fe,
+                                    face_q,
+                                    update_values | update_JxW_values);
+          std::vector<double>   phi(face_q.size());
+          const FEValuesExtractors::Scalar phi_x(0);
+          double                           a_mid = 0, a_top = 0, a_bot = 0;
+          for (const auto &cell : dof_handler.active_cell_iterators())
+            if (cell->is_locally_owned())
+              for (const auto f : cell->face_indices())
+                {
+                  const auto   face = cell->face(f);
+                  const double zc   = face->center()[dim - 1];
+                  const bool   mid_face =
+                    std::abs(zc) < 1e-9 * b && cell->center()[dim - 1] > 0;
+                  if (!mid_face && !face->at_boundary())
+                    continue;
+                  const auto id = face->at_boundary() ? face->boundary_id() :
+                                                        types::boundary_id(-1);
+                  if (!mid_face && id != boundary::top_plate &&
+                      id != boundary::bottom_plate)
+                    continue;
+                  fe_face.reinit(cell, f);
+                  fe_face[phi_x].get_function_values(solution, phi);
+                  double a = 0;
+                  for (unsigned int q = 0; q < face_q.size(); ++q)
+                    a += (phi[q] - settings.c_alpha) /
+                         (settings.c_beta - settings.c_alpha) * fe_face.JxW(q);
+                  if (mid_face)
+                    a_mid += a;
+                  else if (id == boundary::top_plate)
+                    a_top += a;
+                  else
+                    a_bot += a;
+                }
+          a_mid = Utilities::MPI::sum(a_mid, mpi_communicator);
+          a_top = Utilities::MPI::sum(a_top, mpi_communicator);
+          a_bot = Utilities::MPI::sum(a_bot, mpi_communicator);
+          if (a_mid > 0)
+            m.R1 = std::sqrt(a_mid / numbers::PI);
+          m.r_contact_top    = std::sqrt(std::max(0.0, a_top) / numbers::PI);
+          m.r_contact_bottom = std::sqrt(std::max(0.0, a_bot) / numbers::PI);
+        }
+      return m;
+    }
+
+    template <int dim>
+    std::string
+    CahnHilliard<dim>::write_output(const std::string &directory,
+                                    const unsigned int counter,
+                                    const double       time) const
+    {
+      DataOut<dim> data_out;
+      data_out.attach_dof_handler(dof_handler);
+      data_out.add_data_vector(solution,
+                               std::vector<std::string>{"phi", "mu"},
+                               DataOut<dim>::type_dof_data);
+      dealii::Vector<float> rank(triangulation.n_active_cells()),
+        level(triangulation.n_active_cells());
+      for (const auto &cell : triangulation.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            rank(cell->active_cell_index()) = triangulation.locally_owned_subdomain();
+            level(cell->active_cell_index()) = cell->level();
+          }
+      data_out.add_data_vector(rank, "rank");
+      data_out.add_data_vector(level, "level");
+      data_out.build_patches(fe.degree);
+      DataOutBase::VtkFlags flags;
+      flags.time              = time;
+      flags.compression_level = DataOutBase::VtkFlags::best_speed;
+      data_out.set_flags(flags);
+      return data_out.write_vtu_with_pvtu_record(
+        directory + "/", "solution", counter, mpi_communicator, 4);
+    }
+
+    template class CahnHilliard<2>;
+    template class CahnHilliard<3>;
+  } // namespace phase_field
+} // namespace livebridge

@@ -1,0 +1,357 @@
+/**
+ * Cahn-Hilliard core, part 1: mesh, DoFs, initial state and adaptation.
+ */
+#include <deal.II/base/numbers.h>
+#include <deal.II/distributed/grid_refinement.h>
+#include <deal.II/distributed/solution_transfer.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_in.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/manifold_lib.h>
+#include <deal.II/lac/sparsity_tools.h>
+#include <deal.II/lac/trilinos_sparsity_pattern.h>
+#include <deal.II/numerics/vector_tools.h>
+
+#include <livebridge/input_error.h>
+#include <livebridge/phase_field/cahn_hilliard.h>
+
+#include <cmath>
+#include <fstream>
+
+namespace livebridge
+{
+  namespace phase_field
+  {
+    using namespace dealii;
+
+    template <int dim>
+    CahnHilliard<dim>::CahnHilliard(const MPI_Comm              comm,
+                                    const CahnHilliardSettings &s)
+      : mpi_communicator(comm)
+      , settings(s)
+      , triangulation(comm,
+                      typename Triangulation<dim>::MeshSmoothing(
+                        Triangulation<dim>::smoothing_on_refinement |
+                        Triangulation<dim>::smoothing_on_coarsening))
+      , fe(FE_Q<dim>(s.degree), 2)
+      , dof_handler(triangulation)
+    {}
+
+    namespace
+    {
+      /** GridGenerator colour ids of a rectangle -> LiveBridge ids. */
+      void
+      relabel_rectangle(Triangulation<2> &tria, const bool axisymmetric)
+      {
+        for (const auto &cell : tria.active_cell_iterators())
+          for (const auto &face : cell->face_iterators())
+            if (face->at_boundary())
+              switch (face->boundary_id())
+                {
+                  case 0:
+                    face->set_boundary_id(axisymmetric ? boundary::axis :
+                                                         boundary::outer_wall);
+                    break;
+                  case 1:
+                    face->set_boundary_id(boundary::outer_wall);
+                    break;
+                  case 2:
+                    face->set_boundary_id(boundary::bottom_plate);
+                    break;
+                  case 3:
+                    face->set_boundary_id(boundary::top_plate);
+                    break;
+                  default:
+                    break;
+                }
+      }
+
+      void
+      make_slab(parallel::distributed::Triangulation<2> &tria,
+                const CahnHilliardSettings              &s)
+      {
+        const double       b  = s.plate_gap, R = s.domain_radius;
+        const unsigned int nz = s.coarse_cells_across_gap;
+        const double       x0 = s.axisymmetric ? 0.0 : -R;
+        const unsigned int nr =
+          std::max(1u, (unsigned int)std::lround((R - x0) / (b / nz)));
+        GridGenerator::subdivided_hyper_rectangle(
+          tria, {nr, nz}, Point<2>(x0, -b / 2), Point<2>(R, b / 2), true);
+        relabel_rectangle(tria, s.axisymmetric);
+      }
+
+      void
+      make_slab(parallel::distributed::Triangulation<3> &tria,
+                const CahnHilliardSettings              &s)
+      {
+        // Cylinder along x, then rotated so that its axis is z.
+        GridGenerator::subdivided_cylinder(tria,
+                                           s.coarse_cells_across_gap,
+                                           s.domain_radius,
+                                           s.plate_gap / 2);
+        GridTools::transform(
+          [](const Point<3> &p) { return Point<3>(p[1], p[2], p[0]); }, tria);
+        tria.set_all_manifold_ids(numbers::flat_manifold_id);
+        for (const auto &cell : tria.active_cell_iterators())
+          for (const auto &face : cell->face_iterators())
+            if (face->at_boundary())
+              {
+                const auto id = face->boundary_id();
+                if (id == 0)
+                  {
+                    face->set_boundary_id(boundary::outer_wall);
+                    face->set_all_manifold_ids(0);
+                  }
+                else if (id == 1)
+                  face->set_boundary_id(boundary::bottom_plate);
+                else if (id == 2)
+                  face->set_boundary_id(boundary::top_plate);
+              }
+        tria.set_manifold(0, CylindricalManifold<3>(2));
+      }
+    } // namespace
+
+    template <int dim>
+    void
+    CahnHilliard<dim>::make_mesh()
+    {
+      triangulation.clear();
+      if (!settings.mesh_file.empty())
+        {
+          std::ifstream in(settings.mesh_file);
+          if (!in)
+            throw InputError("parameter Mesh/File = " + settings.mesh_file +
+                             ": cannot open the mesh file");
+          GridIn<dim> grid_in(triangulation);
+          grid_in.read_msh(in);
+          if (dim == 3)
+            {
+              // gmsh meshes of the cylinder carry no manifold: the outer wall
+              // is a cylinder about the z axis.
+              for (const auto &cell : triangulation.active_cell_iterators())
+                for (const auto &face : cell->face_iterators())
+                  if (face->at_boundary() &&
+                      face->boundary_id() == boundary::outer_wall)
+                    face->set_all_manifold_ids(0);
+              triangulation.set_manifold(0, CylindricalManifold<dim>(dim - 1));
+            }
+        }
+      else
+        make_slab(triangulation, settings);
+      triangulation.refine_global(settings.min_level);
+      setup_dofs();
+    }
+
+    template <int dim>
+    void
+    CahnHilliard<dim>::setup_dofs()
+    {
+      dof_handler.distribute_dofs(fe);
+      locally_owned = dof_handler.locally_owned_dofs();
+      DoFTools::extract_locally_relevant_dofs(dof_handler, locally_relevant);
+      constraints.clear();
+      constraints.reinit(locally_relevant);
+      DoFTools::make_hanging_node_constraints(dof_handler, constraints);
+      constraints.close();
+
+      TrilinosWrappers::SparsityPattern sp(locally_owned,
+                                           locally_owned,
+                                           locally_relevant,
+                                           mpi_communicator);
+      DoFTools::make_sparsity_pattern(dof_handler,
+                                      sp,
+                                      constraints,
+                                      false,
+                                      Utilities::MPI::this_mpi_process(
+                                        mpi_communicator));
+      sp.compress();
+      system_matrix.reinit(sp);
+      system_rhs.reinit(locally_owned, mpi_communicator);
+      solution.reinit(locally_owned, locally_relevant, mpi_communicator);
+      old_solution.reinit(locally_owned, locally_relevant, mpi_communicator);
+      older_solution.reinit(locally_owned, locally_relevant, mpi_communicator);
+    }
+
+    namespace
+    {
+      /** (phi0, 0) as a two-component function. */
+      template <int dim>
+      class PhiOnly : public Function<dim>
+      {
+      public:
+        PhiOnly(const Function<dim> &phi0)
+          : Function<dim>(2)
+          , phi0(phi0)
+        {}
+        double
+        value(const Point<dim> &p, const unsigned int c) const override
+        {
+          return c == 0 ? phi0.value(p) : 0.0;
+        }
+
+      private:
+        const Function<dim> &phi0;
+      };
+    } // namespace
+
+    template <int dim>
+    void
+    CahnHilliard<dim>::set_initial_condition(const Function<dim> &phi0)
+    {
+      const PhiOnly<dim> f(phi0);
+      const auto         interpolate = [&]() {
+        Vector owned(locally_owned, mpi_communicator);
+        VectorTools::interpolate(dof_handler, f, owned);
+        constraints.distribute(owned);
+        solution = owned;
+      };
+      interpolate();
+      for (unsigned int i = settings.min_level; i < settings.max_level; ++i)
+        {
+          if (!mark_cells())
+            break;
+          triangulation.execute_coarsening_and_refinement();
+          setup_dofs();
+          interpolate();
+        }
+      old_solution = solution;
+      has_older    = false;
+    }
+
+    template <int dim>
+    bool
+    CahnHilliard<dim>::mark_cells()
+    {
+      // Interface band: max over the cell's support points of the scaled
+      // (phi-ca)(cb-phi); refine it to max_level, coarsen the rest.
+      const double            ca = settings.c_alpha, cb = settings.c_beta;
+      const double            scale = 1.0 / ((cb - ca) * (cb - ca));
+      const Quadrature<dim>   support(fe.base_element(0).get_unit_support_points());
+      FEValues<dim>           fe_values(fe, support, update_values);
+      std::vector<double>     phi(support.size());
+      const FEValuesExtractors::Scalar phi_x(0);
+      bool                    changed = false;
+      for (const auto &cell : dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            fe_values.reinit(cell);
+            fe_values[phi_x].get_function_values(solution, phi);
+            double band = 0;
+            for (const double v : phi)
+              band = std::max(band, (v - ca) * (cb - v) * scale);
+            const bool         in_band = band > settings.refinement_threshold;
+            const unsigned int level   = cell->level();
+            if (in_band && level < settings.max_level)
+              {
+                cell->set_refine_flag();
+                changed = true;
+              }
+            else if (!in_band && level > settings.min_level)
+              {
+                cell->set_coarsen_flag();
+                changed = true;
+              }
+            else if (level > settings.max_level)
+              {
+                cell->set_coarsen_flag();
+                changed = true;
+              }
+          }
+      return Utilities::MPI::logical_or(changed, mpi_communicator);
+    }
+
+    template <int dim>
+    void
+    CahnHilliard<dim>::adapt_mesh()
+    {
+      const double V_before = volume();
+      if (!mark_cells())
+        return;
+      parallel::distributed::SolutionTransfer<dim, Vector> transfer(
+        dof_handler);
+      triangulation.prepare_coarsening_and_refinement();
+      const std::vector<const Vector *> in = {&solution, &old_solution};
+      transfer.prepare_for_coarsening_and_refinement(in);
+      triangulation.execute_coarsening_and_refinement();
+      setup_dofs();
+      Vector new_u(locally_owned, mpi_communicator),
+        new_old(locally_owned, mpi_communicator);
+      std::vector<Vector *> out = {&new_u, &new_old};
+      transfer.interpolate(out);
+      constraints.distribute(new_u);
+      constraints.distribute(new_old);
+      solution     = new_u;
+      old_solution = new_old;
+
+      // Coarsening by interpolation is not conservative. Restore the volume
+      // exactly with a correction localised at the interface:
+      // phi += lambda g(phi), g = (phi-ca)(cb-phi)^+ (zero in the bulk).
+      const double V_after = volume();
+      if (V_before != V_after)
+        {
+          const double ca = settings.c_alpha, cb = settings.c_beta;
+          Vector       g(locally_owned, mpi_communicator);
+          // component of each owned DoF
+          std::vector<bool> is_phi(dof_handler.n_locally_owned_dofs());
+          {
+            std::vector<types::global_dof_index> idx(fe.n_dofs_per_cell());
+            for (const auto &cell : dof_handler.active_cell_iterators())
+              if (cell->is_locally_owned())
+                {
+                  cell->get_dof_indices(idx);
+                  for (unsigned int k = 0; k < idx.size(); ++k)
+                    if (locally_owned.is_element(idx[k]) &&
+                        fe.system_to_component_index(k).first == 0)
+                      is_phi[locally_owned.index_within_set(idx[k])] = true;
+                }
+          }
+          for (unsigned int k = 0; k < is_phi.size(); ++k)
+            if (is_phi[k])
+              {
+                const auto   i = locally_owned.nth_index_in_set(k);
+                const double v = new_u[i];
+                g[i]           = std::max(0.0, (v - ca) * (cb - v));
+              }
+          g.compress(VectorOperation::insert);
+          constraints.distribute(g);
+          Vector g_ghosted(locally_owned, locally_relevant, mpi_communicator);
+          g_ghosted = g;
+          // volume of g: reuse volume() through a temporary swap
+          const Vector saved = solution;
+          solution           = g_ghosted;
+          const double Vg    = volume();
+          solution           = saved;
+          if (Vg > 0)
+            {
+              const double lambda = (V_before - V_after) / Vg;
+              new_u.add(lambda, g);
+              solution = new_u;
+            }
+        }
+    }
+
+    template <int dim>
+    double
+    CahnHilliard<dim>::min_cell_size() const
+    {
+      double h = std::numeric_limits<double>::max();
+      for (const auto &cell : triangulation.active_cell_iterators())
+        if (cell->is_locally_owned())
+          h = std::min(h, cell->minimum_vertex_distance());
+      return Utilities::MPI::min(h, mpi_communicator);
+    }
+
+    template <int dim>
+    double
+    CahnHilliard<dim>::geometric_factor() const
+    {
+      return settings.axisymmetric ? 2.0 * numbers::PI : 1.0;
+    }
+
+    template class CahnHilliard<2>;
+    template class CahnHilliard<3>;
+  } // namespace phase_field
+} // namespace livebridge

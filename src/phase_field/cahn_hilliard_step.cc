@@ -1,0 +1,286 @@
+/**
+ * Cahn-Hilliard core, part 2: the convex-splitting time step (Newton on the
+ * mixed (phi, mu) system) and its linear solver.
+ */
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/trilinos_solver.h>
+
+#include <livebridge/phase_field/cahn_hilliard.h>
+
+#include <cmath>
+
+namespace livebridge
+{
+  namespace phase_field
+  {
+    using namespace dealii;
+
+    /**
+     * Pointwise pieces of the split free energy. With m = (ca+cb)/2,
+     * d = (cb-ca)/2 and psi = phi - m, f = A (psi^4 - 2 d^2 psi^2 + d^4):
+     * the convex part A psi^4 is implicit, the concave -2 A d^2 psi^2
+     * explicit. The wetting energy f_w(s), s = (phi-ca)/(cb-ca), gets the
+     * stabiliser S psi^2/2 (convex part f_w + S psi^2/2 implicit,
+     * -S psi^2/2 explicit), S = 3 sigma |cos theta| / d^2, which makes the
+     * implicit part convex for s in [-1/2, 3/2].
+     */
+    struct SplitEnergy
+    {
+      explicit SplitEnergy(const CahnHilliardSettings &s)
+        : A(s.A)
+        , m(0.5 * (s.c_alpha + s.c_beta))
+        , d(0.5 * (s.c_beta - s.c_alpha))
+        , wet(s.wetting ? s.sigma * s.cos_theta : 0.0)
+        , S(s.wetting ? 3.0 * std::abs(s.sigma * s.cos_theta) / (d * d) : 0.0)
+      {}
+      // bulk
+      double
+      implicit_derivative(const double phi) const
+      {
+        const double psi = phi - m;
+        return 4 * A * psi * psi * psi;
+      }
+      double
+      implicit_second(const double phi) const
+      {
+        const double psi = phi - m;
+        return 12 * A * psi * psi;
+      }
+      double
+      explicit_derivative(const double phi_old) const
+      {
+        return 4 * A * d * d * (phi_old - m);
+      }
+      // wetting, s = (psi + d) / (2 d)
+      double
+      wall_implicit_derivative(const double phi) const
+      {
+        const double s = (phi - m + d) / (2 * d);
+        return -wet * 6 * s * (1 - s) / (2 * d) + S * (phi - m);
+      }
+      double
+      wall_implicit_second(const double phi) const
+      {
+        const double s = (phi - m + d) / (2 * d);
+        return -wet * 6 * (1 - 2 * s) / (4 * d * d) + S;
+      }
+      double
+      wall_explicit_derivative(const double phi_old) const
+      {
+        return S * (phi_old - m);
+      }
+      const double A, m, d, wet, S;
+    };
+
+    template <int dim>
+    void
+    CahnHilliard<dim>::assemble_newton_system(const double dt)
+    {
+      system_matrix = 0;
+      system_rhs    = 0;
+      const SplitEnergy e(settings);
+      const double      M = settings.mobility, kappa = settings.kappa;
+      const double      friction = settings.contact_line_mobility > 0 ?
+                                     1.0 / (settings.contact_line_mobility * dt) :
+                                     0.0;
+
+      const QGauss<dim>     quadrature(fe.degree + 2);
+      const QGauss<dim - 1> face_quadrature(fe.degree + 2);
+      FEValues<dim>         fe_values(fe,
+                              quadrature,
+                              update_values | update_gradients |
+                                update_quadrature_points | update_JxW_values);
+      FEFaceValues<dim>     fe_face(fe,
+                                face_quadrature,
+                                update_values | update_quadrature_points |
+                                  update_JxW_values);
+      const FEValuesExtractors::Scalar phi_x(0), mu_x(1);
+      const unsigned int               n  = fe.n_dofs_per_cell();
+      const unsigned int               nq = quadrature.size();
+      FullMatrix<double>               cell_matrix(n, n);
+      dealii::Vector<double>           cell_rhs(n);
+      std::vector<types::global_dof_index> dofs(n);
+      std::vector<double>         phi(nq), phi_old(nq), mu(nq);
+      std::vector<Tensor<1, dim>> grad_phi(nq), grad_mu(nq);
+      std::vector<double>         fphi(face_quadrature.size()),
+        fphi_old(face_quadrature.size());
+
+      for (const auto &cell : dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            cell_matrix = 0;
+            cell_rhs    = 0;
+            fe_values.reinit(cell);
+            fe_values[phi_x].get_function_values(solution, phi);
+            fe_values[phi_x].get_function_values(old_solution, phi_old);
+            fe_values[phi_x].get_function_gradients(solution, grad_phi);
+            fe_values[mu_x].get_function_values(solution, mu);
+            fe_values[mu_x].get_function_gradients(solution, grad_mu);
+            for (unsigned int q = 0; q < nq; ++q)
+              {
+                const Point<dim> &x = fe_values.quadrature_point(q);
+                const double      w = weight(x) * fe_values.JxW(q);
+                const double      g_phi = source_phi ? source_phi(x) : 0.0;
+                const double      g_mu  = source_mu ? source_mu(x) : 0.0;
+                const double      rate  = (phi[q] - phi_old[q]) / dt;
+                const double      fprime =
+                  e.implicit_derivative(phi[q]) -
+                  e.explicit_derivative(phi_old[q]);
+                const double f2 = e.implicit_second(phi[q]);
+                for (unsigned int i = 0; i < n; ++i)
+                  {
+                    const double         vi  = fe_values[phi_x].value(i, q);
+                    const Tensor<1, dim> gvi = fe_values[phi_x].gradient(i, q);
+                    const double         ci  = fe_values[mu_x].value(i, q);
+                    const Tensor<1, dim> gci = fe_values[mu_x].gradient(i, q);
+                    // residual (phi equation tested with vi, mu equation with ci)
+                    cell_rhs(i) -=
+                      ((rate - g_phi) * vi + M * grad_mu[q] * gvi +
+                       (mu[q] - fprime - g_mu) * ci - kappa * grad_phi[q] * gci) *
+                      w;
+                    for (unsigned int j = 0; j < n; ++j)
+                      {
+                        const double vj = fe_values[phi_x].value(j, q);
+                        const Tensor<1, dim> gvj =
+                          fe_values[phi_x].gradient(j, q);
+                        const double         cj = fe_values[mu_x].value(j, q);
+                        const Tensor<1, dim> gcj =
+                          fe_values[mu_x].gradient(j, q);
+                        cell_matrix(i, j) +=
+                          (vj * vi / dt + M * gcj * gvi + cj * ci -
+                           f2 * vj * ci - kappa * gvj * gci) *
+                          w;
+                      }
+                  }
+              }
+            if (settings.wetting || friction > 0)
+              for (const auto f : cell->face_indices())
+                if (cell->face(f)->at_boundary() &&
+                    (cell->face(f)->boundary_id() == boundary::bottom_plate ||
+                     cell->face(f)->boundary_id() == boundary::top_plate))
+                  {
+                    fe_face.reinit(cell, f);
+                    fe_face[phi_x].get_function_values(solution, fphi);
+                    fe_face[phi_x].get_function_values(old_solution, fphi_old);
+                    for (unsigned int q = 0; q < face_quadrature.size(); ++q)
+                      {
+                        const double w =
+                          weight(fe_face.quadrature_point(q)) * fe_face.JxW(q);
+                        const double r_wall =
+                          e.wall_implicit_derivative(fphi[q]) -
+                          e.wall_explicit_derivative(fphi_old[q]) +
+                          friction * (fphi[q] - fphi_old[q]);
+                        const double d_wall =
+                          e.wall_implicit_second(fphi[q]) + friction;
+                        for (unsigned int i = 0; i < n; ++i)
+                          {
+                            const double ci = fe_face[mu_x].value(i, q);
+                            if (ci == 0)
+                              continue;
+                            cell_rhs(i) += r_wall * ci * w;
+                            for (unsigned int j = 0; j < n; ++j)
+                              cell_matrix(i, j) -=
+                                d_wall * fe_face[phi_x].value(j, q) * ci * w;
+                          }
+                      }
+                  }
+            cell->get_dof_indices(dofs);
+            constraints.distribute_local_to_global(
+              cell_matrix, cell_rhs, dofs, system_matrix, system_rhs);
+          }
+      system_matrix.compress(VectorOperation::add);
+      system_rhs.compress(VectorOperation::add);
+    }
+
+    template <int dim>
+    void
+    CahnHilliard<dim>::solve_linear(Vector &update)
+    {
+      SolverControl control(1, 0);
+      TrilinosWrappers::SolverDirect::AdditionalData data(
+        false, settings.linear_solver == "mumps" ? "Amesos_Mumps" : "Amesos_Klu");
+      TrilinosWrappers::SolverDirect solver(control, data);
+      solver.solve(system_matrix, update, system_rhs);
+      constraints.distribute(update);
+    }
+
+    template <int dim>
+    StepInfo
+    CahnHilliard<dim>::step(const double dt)
+    {
+      older_solution = old_solution;
+      old_solution   = solution;
+      StepInfo     info;
+      Vector       u(locally_owned, mpi_communicator), du(locally_owned,
+                                                     mpi_communicator);
+      u = solution;
+      const double scale = settings.c_beta - settings.c_alpha;
+      const FEValuesExtractors::Scalar phi_x(0);
+      const ComponentMask              phi_mask = fe.component_mask(phi_x);
+      // owned DoFs of phi, for the update norm
+      std::vector<bool> is_phi(locally_owned.n_elements(), false);
+      {
+        std::vector<types::global_dof_index> idx(fe.n_dofs_per_cell());
+        for (const auto &cell : dof_handler.active_cell_iterators())
+          if (cell->is_locally_owned())
+            {
+              cell->get_dof_indices(idx);
+              for (unsigned int k = 0; k < idx.size(); ++k)
+                if (locally_owned.is_element(idx[k]) &&
+                    fe.system_to_component_index(k).first == 0)
+                  is_phi[locally_owned.index_within_set(idx[k])] = true;
+            }
+      }
+      (void)phi_mask;
+      for (unsigned int it = 0; it < settings.max_newton; ++it)
+        {
+          assemble_newton_system(dt);
+          info.residual = system_rhs.l2_norm();
+          du            = 0;
+          try
+            {
+              solve_linear(du);
+            }
+          catch (const std::exception &)
+            {
+              break;
+            }
+          ++info.linear_iterations;
+          u.add(1.0, du);
+          solution = u;
+          ++info.newton_iterations;
+          double max_du = 0;
+          for (unsigned int k = 0; k < is_phi.size(); ++k)
+            if (is_phi[k])
+              max_du =
+                std::max(max_du, std::abs(du[locally_owned.nth_index_in_set(k)]));
+          max_du = Utilities::MPI::max(max_du, mpi_communicator);
+          if (!std::isfinite(max_du) || max_du > 10 * scale)
+            break;
+          if (max_du <= settings.newton_tolerance * scale)
+            {
+              info.converged = true;
+              break;
+            }
+        }
+      if (!info.converged)
+        reject_step();
+      else
+        has_older = true;
+      return info;
+    }
+
+    template <int dim>
+    void
+    CahnHilliard<dim>::reject_step()
+    {
+      solution     = old_solution;
+      old_solution = older_solution;
+    }
+
+    template class CahnHilliard<2>;
+    template class CahnHilliard<3>;
+  } // namespace phase_field
+} // namespace livebridge

@@ -1,0 +1,212 @@
+#include <livebridge/phase_field/parameters.h>
+
+namespace livebridge
+{
+  namespace phase_field
+  {
+    void
+    PhaseFieldParameters::declare(dealii::ParameterHandler &prm)
+    {
+      using namespace dealii;
+      prm.enter_subsection("Phase field");
+      prm.add_parameter(
+        "Free energy",
+        free_energy,
+        "'tissue': F = int (6 sigma/eps) phi^2 (1-phi)^2 + (3 sigma eps/2) "
+        "|grad phi|^2 + plate wetting energy -sigma cos(theta) phi^2 (3-2 phi), "
+        "with sigma = Mechanics/Surface tension, theta = Mechanics/Contact "
+        "angle, eps = 'Interface width' (1-D profile (1+tanh(x/eps))/2 of "
+        "tension sigma). 'double well': f = A (phi-c_alpha)^2 (c_beta-phi)^2, "
+        "gradient coefficient kappa, no wetting energy (community benchmarks).",
+        Patterns::Selection("tissue|double well"));
+      prm.add_parameter("Interface width",
+                        interface_width,
+                        "[µm] eps of the tissue free energy: the interface "
+                        "profile is (1+tanh(x/eps))/2. Results converge as "
+                        "eps -> 0; the mesh puts 'Mesh/Cells per interface' "
+                        "cells across 2 eps. Range 0.01-1e3.",
+                        Patterns::Double(1e-2, 1e3));
+      prm.add_parameter(
+        "Mobility",
+        mobility,
+        "[µm^3/(h mN/m)] (tissue) or [length^2 / (time energy density)] "
+        "(double well): constant Cahn-Hilliard mobility M in "
+        "d phi/dt = div(M grad mu). Sets only the time scale of relaxation. "
+        "Range 1e-12-1e12.",
+        Patterns::Double(1e-12, 1e12));
+      prm.add_parameter("Double well height",
+                        well_height,
+                        "[energy/volume] A of f = A (phi-c_alpha)^2 "
+                        "(c_beta-phi)^2 ('double well' only). PFHub 1: 5.",
+                        Patterns::Double(1e-12, 1e12));
+      prm.add_parameter("c_alpha",
+                        c_alpha,
+                        "[-] Lower well c_alpha ('double well' only). "
+                        "PFHub 1: 0.3.",
+                        Patterns::Double(-1e6, 1e6));
+      prm.add_parameter("c_beta",
+                        c_beta,
+                        "[-] Upper well c_beta > c_alpha ('double well' "
+                        "only). PFHub 1: 0.7.",
+                        Patterns::Double(-1e6, 1e6));
+      prm.add_parameter("Gradient coefficient",
+                        gradient_coefficient,
+                        "[energy/length] kappa of the gradient energy "
+                        "kappa/2 |grad phi|^2 ('double well' only). "
+                        "PFHub 1: 2.",
+                        Patterns::Double(1e-12, 1e12));
+      prm.add_parameter("Degree",
+                        degree,
+                        "[-] Polynomial degree p of the FE_Q elements of "
+                        "both phi and mu (1-3).",
+                        Patterns::Integer(1, 3));
+      prm.add_parameter(
+        "Linear solver",
+        linear_solver,
+        "Linear solver of the Newton steps: 'direct' (Trilinos Amesos KLU, "
+        "gathers the matrix on rank 0; fastest for 2D) or 'mumps' (Amesos "
+        "MUMPS, distributed factorisation; for 3D and many ranks).",
+        Patterns::Selection("direct|mumps"));
+
+      prm.enter_subsection("Time stepping");
+      prm.add_parameter("Initial time step",
+                        initial_dt,
+                        "[h] First time step (then error-controlled).",
+                        Patterns::Double(1e-14, 1e6));
+      prm.add_parameter("Minimum time step",
+                        min_dt,
+                        "[h] The run fails if a step must be cut below this.",
+                        Patterns::Double(1e-16, 1e6));
+      prm.add_parameter("Maximum time step",
+                        max_dt,
+                        "[h] Upper bound of the adaptive step.",
+                        Patterns::Double(1e-14, 1e8));
+      prm.add_parameter(
+        "Tolerance",
+        tolerance,
+        "[-] Local error tolerance: a step is rejected when the estimated "
+        "local error of phi, max-norm of (phi^{n+1} - linear extrapolation) "
+        "times dt/(dt+dt_old), exceeds it. Range 1e-8-1.",
+        Patterns::Double(1e-8, 1.0));
+      prm.add_parameter("Newton tolerance",
+                        newton_tolerance,
+                        "[-] Newton stops when the residual l2 norm falls "
+                        "below this times its initial value (and the update "
+                        "below it in max norm). Range 1e-14-1e-3.",
+                        Patterns::Double(1e-14, 1e-3));
+      prm.add_parameter("Maximum Newton iterations",
+                        max_newton,
+                        "[-] A step whose Newton iteration has not converged "
+                        "after this many iterations is cut in half.",
+                        Patterns::Integer(1, 100));
+      prm.add_parameter(
+        "Steady state rate",
+        steady_state_rate,
+        "[1/h] Stop before Time/End time once max |phi^{n+1}-phi^n|/dt is "
+        "below this (equilibrium reached); 0 never stops early.",
+        Patterns::Double(0.0, 1e12));
+      prm.add_parameter("Maximum steps",
+                        max_steps,
+                        "[-] Stop after this many accepted steps (0: no "
+                        "limit).",
+                        Patterns::Integer(0));
+      prm.leave_subsection();
+      prm.leave_subsection();
+
+      prm.enter_subsection("Mechanics");
+      prm.add_parameter(
+        "Contact line mobility",
+        contact_line_mobility,
+        "[1/(h mN/m)] Gamma_w of the dynamic wetting condition on the plates, "
+        "d phi/dt = -Gamma_w (3 sigma eps d_n phi - 6 sigma cos(theta) "
+        "phi (1-phi)) (phase-field level). 0 means infinite: the static "
+        "condition. Small values slow the contact line down.",
+        Patterns::Double(0.0, 1e12));
+      prm.leave_subsection();
+
+      prm.enter_subsection("Mesh");
+      prm.add_parameter(
+        "File",
+        mesh_file,
+        "Coarse mesh in gmsh ASCII .msh format (quads/hexes) with boundary "
+        "ids 1 = bottom plate (z = -b/2), 2 = top plate (z = +b/2), "
+        "3 = outer wall, 4 = axis (or symmetry plane); relative paths are "
+        "taken from the working directory. Empty: a GridGenerator slab "
+        "[0,R]x[-b/2,b/2] (axisymmetric), [-R,R]x[-b/2,b/2] (cartesian) or "
+        "the cylinder r < R, |z| < b/2 (3D), R = Geometry/Domain radius.",
+        Patterns::Anything());
+      prm.add_parameter("Coarse cells across gap",
+                        coarse_cells_across_gap,
+                        "[-] GridGenerator slab: coarse cells across the gap "
+                        "(even numbers put z = 0 on a mesh line); along r "
+                        "the count makes the cells about square.",
+                        Patterns::Integer(1, 64));
+      prm.add_parameter("Min level",
+                        min_level,
+                        "[-] Refinement level of the coarsest cells, far "
+                        "from the interface (global refinements of the "
+                        "coarse mesh).",
+                        Patterns::Integer(0, 20));
+      prm.add_parameter(
+        "Max level",
+        max_level,
+        "[-] Refinement level of the cells at the interface. 0: the smallest "
+        "level that puts 'Cells per interface' cells across 2 eps.",
+        Patterns::Integer(0, 20));
+      prm.add_parameter("Cells per interface",
+                        cells_per_interface,
+                        "[-] Cells across 2 eps wanted at the interface "
+                        "(automatic Max level). At least 4.",
+                        Patterns::Double(1.0, 100.0));
+      prm.add_parameter("Refinement interval",
+                        refinement_interval,
+                        "[-] Accepted time steps between mesh adaptations "
+                        "(refine at the interface, coarsen elsewhere, "
+                        "transfer phi and mu); 0: keep the initial mesh.",
+                        Patterns::Integer(0));
+      prm.add_parameter(
+        "Refinement threshold",
+        refinement_threshold,
+        "[-] A cell belongs to the interface band (refined to Max level) when "
+        "max over its nodes of phi(1-phi) (scaled to the wells) exceeds this; "
+        "other cells are coarsened to Min level. 1e-3 is a band of about "
+        "+-3.5 eps.",
+        Patterns::Double(1e-12, 0.25));
+      prm.leave_subsection();
+
+      prm.enter_subsection("Initial condition");
+      prm.add_parameter(
+        "Shape",
+        shape,
+        "Initial phi: 'compressed sphere' (barrel of volume 4/3 pi R0^3 "
+        "between the plates: a sphere of radius R0 cut by the plates, scaled "
+        "radially to keep the volume), 'cylinder' (radius sqrt(V0/(pi b)), "
+        "optionally perturbed), 'sessile cap' (spherical cap of volume V0 on "
+        "the bottom plate with angle 'Cap angle'), 'cosine' (PFHub 1 field "
+        "c0 + a (cos(0.105x)cos(0.11y) + (cos(0.13x)cos(0.087y))^2 + "
+        "cos(0.025x-0.15y)cos(0.07x-0.02y)) with x, y measured from the "
+        "lower left corner).",
+        Patterns::Selection("compressed sphere|cylinder|sessile cap|cosine"));
+      prm.add_parameter("Perturbation",
+                        perturbation,
+                        "[-] Cylinder: relative amplitude a of the radius "
+                        "perturbation R(z) = R (1 + a cos(2 pi z/b)) (the "
+                        "mean radius is corrected to keep V0). Range -0.5-0.5.",
+                        Patterns::Double(-0.5, 0.5));
+      prm.add_parameter("Cap angle",
+                        cap_angle,
+                        "[degrees] Sessile cap: contact angle of the initial "
+                        "cap (its volume is V0 = 4/3 pi R0^3). Range 10-170.",
+                        Patterns::Double(10.0, 170.0));
+      prm.add_parameter("Cosine mean",
+                        cosine_mean,
+                        "[-] c0 of the cosine field (PFHub 1: 0.5).",
+                        Patterns::Double(-1e6, 1e6));
+      prm.add_parameter("Cosine amplitude",
+                        cosine_amplitude,
+                        "[-] Amplitude of the cosine field (PFHub 1: 0.01).",
+                        Patterns::Double(-1e6, 1e6));
+      prm.leave_subsection();
+    }
+  } // namespace phase_field
+} // namespace livebridge
