@@ -38,6 +38,7 @@ LEVEL_STYLES = {
     "phasefield": {"marker": "^", "size": 4.5, "hollow": False},
     "other": {"marker": "D", "size": 4.0, "hollow": False},
 }
+SPARE_MARKERS = ("^", "v", "D", "P", "X", "<", ">", "*")
 
 
 class InputError(Exception):
@@ -179,6 +180,7 @@ def main():
                   "t_end": 0.0})
         g["t_end"] = max(g["t_end"], t_end)
 
+    used_markers = {}   # (R0, b) -> markers already used
     print("%-28s %-12s %8s %10s %10s %10s %10s" %
           ("run", "level", "b_um", "k_fit", "k_summary", "k_ode", "k_fit-ode"))
     for index, (name, (summary, series)) in enumerate(zip(names, runs)):
@@ -199,11 +201,21 @@ def main():
             continue
         # Markers only (the model line is the reference); thin them on long
         # series and stagger them so that runs of one geometry stay visible.
-        every = max(1, int(np.count_nonzero(ok) // 25))
-        style = LEVEL_STYLES.get(level, LEVEL_STYLES["other"])
+        n = int(np.count_nonzero(ok))
+        every = max(1, n // 25)
+        shown = sorted({0, n - 1} | set(range(index % every, n, every)))
+        style = dict(LEVEL_STYLES.get(level, LEVEL_STYLES["other"]))
+        # Several runs of one level and geometry (say, different contact
+        # angles): give each further one its own marker.
+        seen = used_markers.setdefault((R0, b), set())
+        if style["marker"] in seen:
+            style["marker"] = next(
+                (m for m in SPARE_MARKERS if m not in seen), "D")
+            style.update(size=5.0, hollow=False)
+        seen.add(style["marker"])
         ax.plot(t[ok], R1[ok], linestyle="none", color=colour,
                 marker=style["marker"], markersize=style["size"],
-                markevery=(index % every, every),
+                markevery=shown,
                 markerfacecolor="white" if style["hollow"] else colour,
                 markeredgecolor=colour, markeredgewidth=1.0, zorder=3,
                 label="%s (%s)" % (name, level))

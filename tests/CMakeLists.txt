@@ -17,3 +17,7 @@ add_test(NAME cli_bad_input
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:livebridge>
           ${CMAKE_SOURCE_DIR}
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+add_test(NAME parameter_docs
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_parameter_docs.sh
+          $<TARGET_FILE:livebridge> ${CMAKE_SOURCE_DIR})
