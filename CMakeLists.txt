@@ -28,7 +28,8 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
-file(GLOB LIVEBRIDGE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cc)
+file(GLOB LIVEBRIDGE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cc
+  ${CMAKE_SOURCE_DIR}/src/phase_field/*.cc)
 list(REMOVE_ITEM LIVEBRIDGE_SOURCES ${CMAKE_SOURCE_DIR}/src/main.cc)
 
 # One shared library that the executable and the tests link.

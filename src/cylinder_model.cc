@@ -12,10 +12,11 @@ namespace livebridge
   CylinderModel::CylinderModel(const BiologyParameters &biology,
                                const double             plate_gap,
                                const double             initial_volume)
-    : biology(biology)
-    , b(plate_gap)
-    , V0(initial_volume)
-  {}
+      : biology(biology)
+      , b(plate_gap)
+      , V0(initial_volume)
+  {
+  }
 
   double
   CylinderModel::k(const double t) const
@@ -63,7 +64,7 @@ namespace livebridge
   double
   CylinderModel::film_volume(const double t) const
   {
-    const double T      = biology.early_phase_duration;
+    const double T       = biology.early_phase_duration;
     const double t_early = std::min(t, T);
     return 4.0 * PI * biology.film_thickness *
            (biology.early_spreading_velocity * radius_integral(0.0, t_early) +

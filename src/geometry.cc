@@ -28,11 +28,12 @@ namespace livebridge
                       "compressed; its volume V0 = 4/3 pi R0^3 is the initial "
                       "tissue volume. Paper: 50-200 µm.",
                       Patterns::Double(1.0, 1.0e4));
-    prm.add_parameter("Compression ratio",
-                      compression_ratio,
-                      "[-] C = 1 - b/(2 R0): the plate gap is b = 2 R0 (1 - C). "
-                      "Paper: 0.3-0.4. Ignored when 'Plate gap' > 0.",
-                      Patterns::Double(0.0, 0.95));
+    prm.add_parameter(
+      "Compression ratio",
+      compression_ratio,
+      "[-] C = 1 - b/(2 R0): the plate gap is b = 2 R0 (1 - C). "
+      "Paper: 0.3-0.4. Ignored when 'Plate gap' > 0.",
+      Patterns::Double(0.0, 0.95));
     prm.add_parameter("Plate gap",
                       plate_gap_input,
                       "[µm] Plate separation b. When > 0 it overrides "

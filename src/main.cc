@@ -47,11 +47,10 @@ namespace
     CommandLine cl;
     for (int i = 1; i < argc; ++i)
       {
-        const std::string arg = argv[i];
+        const std::string arg   = argv[i];
         const auto        value = [&]() -> std::string {
           if (i + 1 >= argc)
-            throw InputError("command line: option " + arg +
-                             " needs a value");
+            throw InputError("command line: option " + arg + " needs a value");
           return argv[++i];
         };
         if (arg == "--help" || arg == "-h")
@@ -96,7 +95,8 @@ int
 main(int argc, char **argv)
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+  const bool                               root =
+    dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
   try
     {
       const CommandLine cl = parse_command_line(argc, argv);

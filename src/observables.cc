@@ -10,7 +10,7 @@ namespace livebridge
   double
   fitted_slope(const std::vector<double> &t, const std::vector<double> &y)
   {
-    const double n = t.size();
+    const double n  = t.size();
     double       st = 0, sy = 0, stt = 0, sty = 0;
     for (std::size_t i = 0; i < t.size(); ++i)
       {
@@ -26,8 +26,8 @@ namespace livebridge
   thinning_velocity(const std::vector<ObservableRecord> &records,
                     const RunResult                     &result)
   {
-    const double t_max = result.ruptured ? 0.5 * result.t_rupture :
-                                           std::numeric_limits<double>::max();
+    const double        t_max = result.ruptured ? 0.5 * result.t_rupture
+                                                : std::numeric_limits<double>::max();
     std::vector<double> t, R;
     for (const auto &r : records)
       if (r.R1_um && r.t_h <= t_max * (1 + 1e-12))
@@ -53,7 +53,8 @@ namespace livebridge
         const auto &a = records[i - 1], &b = records[i];
         if (a.t_h <= t_star && t_star <= b.t_h && a.R1_um && b.R1_um)
           {
-            const double w = (b.t_h > a.t_h) ? (t_star - a.t_h) / (b.t_h - a.t_h) : 0;
+            const double w =
+              (b.t_h > a.t_h) ? (t_star - a.t_h) / (b.t_h - a.t_h) : 0;
             return (1 - w) * *a.R1_um + w * *b.R1_um;
           }
       }
@@ -98,7 +99,7 @@ namespace livebridge
       }
     // Collinear points: the fit degenerates to an infinite radius.
     dealii::FullMatrix<double> inverse(3, 3);
-    const double               det = A.determinant();
+    const double               det  = A.determinant();
     const double               norm = A.frobenius_norm();
     if (std::abs(det) < 1e-12 * norm * norm * norm)
       return circle;

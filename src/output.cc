@@ -61,8 +61,9 @@ namespace livebridge
   }
 
   TimeSeriesWriter::TimeSeriesWriter(std::string path)
-    : path(std::move(path))
-  {}
+      : path(std::move(path))
+  {
+  }
 
   std::string
   TimeSeriesWriter::header()
@@ -168,8 +169,8 @@ namespace livebridge
     std::ostringstream out;
     out << "{\n";
     for (std::size_t i = 0; i < entries.size(); ++i)
-      out << "  " << json_string(entries[i].first) << ": "
-          << entries[i].second << (i + 1 < entries.size() ? ",\n" : "\n");
+      out << "  " << json_string(entries[i].first) << ": " << entries[i].second
+          << (i + 1 < entries.size() ? ",\n" : "\n");
     out << "}\n";
     return out.str();
   }
@@ -181,7 +182,7 @@ namespace livebridge
   }
 
   void
-  write_pvd(const std::string                                   &path,
+  write_pvd(const std::string                                 &path,
             const std::vector<std::pair<double, std::string>> &entries)
   {
     std::ostringstream out;

@@ -12,8 +12,9 @@
 namespace livebridge
 {
   ProfileSeriesWriter::ProfileSeriesWriter(std::string directory)
-    : directory(std::move(directory))
-  {}
+      : directory(std::move(directory))
+  {
+  }
 
   void
   ProfileSeriesWriter::write(const double t, const BridgeProfile &profile)
@@ -21,11 +22,11 @@ namespace livebridge
     using namespace dealii;
     // The meridian as a codimension-one mesh: one line cell per segment,
     // mirrored to r < 0 for the full silhouette.
-    const auto                 points = profile.contour();
-    std::vector<Point<2>>      vertices;
-    std::vector<CellData<1>>   cells;
-    Vector<double>             curvature;
-    std::vector<double>        k;
+    const auto               points = profile.contour();
+    std::vector<Point<2>>    vertices;
+    std::vector<CellData<1>> cells;
+    Vector<double>           curvature;
+    std::vector<double>      k;
     for (const double sign : {1.0, -1.0})
       {
         const unsigned int offset = vertices.size();

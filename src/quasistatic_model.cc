@@ -19,9 +19,10 @@ namespace livebridge
   QuasistaticBridge::QuasistaticBridge(const BiologyParameters &biology,
                                        const double             plate_gap,
                                        const double             contact_angle)
-    : biology(biology)
-    , young_laplace(plate_gap, contact_angle)
-  {}
+      : biology(biology)
+      , young_laplace(plate_gap, contact_angle)
+  {
+  }
 
   const BridgeProfile &
   QuasistaticBridge::shape(const double V) const
@@ -36,7 +37,8 @@ namespace livebridge
             return last_shape;
           }
         catch (const std::exception &)
-          {} // fall back to the continuation from the cylinder
+          {
+          } // fall back to the continuation from the cylinder
       }
     last_shape = young_laplace.solve_for_volume(V);
     have_shape = true;
@@ -91,17 +93,27 @@ namespace livebridge
       if (t1 <= t0)
         return 0;
       dealii::SUNDIALS::ARKode<VectorType>::AdditionalData data(
-        t0, t1, std::min(1e-2, t1 - t0), t1 - t0, 1e-10, 5, 10, false, false,
-        false, 1e-7, 1e-11);
+        t0,
+        t1,
+        std::min(1e-2, t1 - t0),
+        t1 - t0,
+        1e-10,
+        5,
+        10,
+        false,
+        false,
+        false,
+        1e-7,
+        1e-11);
       dealii::SUNDIALS::ARKode<VectorType> ode(data);
-      ode.explicit_function = [&](const double t, const VectorType &u,
-                                  VectorType &f) {
-        const auto [growth, loss] = model.growth_and_loss(t, u[0]);
-        f[0]                      = growth - loss;
-        f[1]                      = growth;
-        f[2]                      = loss;
-        return 0;
-      };
+      ode.explicit_function =
+        [&](const double t, const VectorType &u, VectorType &f) {
+          const auto [growth, loss] = model.growth_and_loss(t, u[0]);
+          f[0]                      = growth - loss;
+          f[1]                      = growth;
+          f[2]                      = loss;
+          return 0;
+        };
       ode.solve_ode(y);
       long n = 0;
       ARKStepGetNumSteps(ode.get_arkode_memory(), &n);
@@ -114,36 +126,36 @@ namespace livebridge
   run_quasistatic_model(const SceneParameters &parameters,
                         const std::string     &output_directory)
   {
-    dealii::Timer     timer;
-    const auto       &bio   = parameters.biology;
-    const double      b     = parameters.geometry.plate_gap();
-    const double      V0    = parameters.geometry.initial_volume();
-    const double      sigma = parameters.mechanics.surface_tension;
-    const double      theta = parameters.mechanics.contact_angle();
-    QuasistaticBridge model(bio, b, theta);
-    TimeSeriesWriter  series(output_directory + "/timeseries.csv");
+    dealii::Timer       timer;
+    const auto         &bio   = parameters.biology;
+    const double        b     = parameters.geometry.plate_gap();
+    const double        V0    = parameters.geometry.initial_volume();
+    const double        sigma = parameters.mechanics.surface_tension;
+    const double        theta = parameters.mechanics.contact_angle();
+    QuasistaticBridge   model(bio, b, theta);
+    TimeSeriesWriter    series(output_directory + "/timeseries.csv");
     ProfileSeriesWriter profiles(output_directory);
 
-    const double V_min = model.stability_limit(V0).volume;
+    const double V_min       = model.stability_limit(V0).volume;
     const double r_contact_0 = model.shape(V0).contact_radius;
 
     RunResult  result;
     VectorType y(3);
-    y[0]             = V0;
-    double last_step = 0.0;
-    const auto record = [&](const double t) {
+    y[0]                 = V0;
+    double     last_step = 0.0;
+    const auto record    = [&](const double t) {
       const BridgeProfile &p = model.shape(std::max(y[0], V_min));
       ObservableRecord     r;
-      r.t_h                   = t;
-      r.R1_um                 = p.R1;
-      r.R_neck_um             = p.neck_radius;
-      r.R2_um                 = signed_meniscus_radius(p.contour(), p.R1);
-      r.r_contact_top_um      = p.contact_radius;
-      r.r_contact_bottom_um   = p.contact_radius;
-      r.R_film_top_um         = r_contact_0 + bio.spreading_distance(t);
-      r.R_film_bottom_um      = r.R_film_top_um;
-      r.V_bridge_um3          = y[0];
-      r.V_film_um3            = y[2];
+      r.t_h                 = t;
+      r.R1_um               = p.R1;
+      r.R_neck_um           = p.neck_radius;
+      r.R2_um               = signed_meniscus_radius(p.contour(), p.R1);
+      r.r_contact_top_um    = p.contact_radius;
+      r.r_contact_bottom_um = p.contact_radius;
+      r.R_film_top_um       = r_contact_0 + bio.spreading_distance(t);
+      r.R_film_bottom_um    = r.R_film_top_um;
+      r.V_bridge_um3        = y[0];
+      r.V_film_um3          = y[2];
       r.energy = sigma * (p.free_area - std::cos(theta) * 2.0 * PI *
                                           p.contact_radius * p.contact_radius);
       r.dt_h   = last_step;
@@ -193,8 +205,11 @@ namespace livebridge
             record(t);
           }
       }
-    write_summary(
-      parameters, series.records(), result, timer.wall_time(), output_directory);
+    write_summary(parameters,
+                  series.records(),
+                  result,
+                  timer.wall_time(),
+                  output_directory);
     return result;
   }
 } // namespace livebridge

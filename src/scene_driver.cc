@@ -2,6 +2,7 @@
 
 #include <livebridge/cylinder_model.h>
 #include <livebridge/input_error.h>
+#include <livebridge/phase_field/run.h>
 #include <livebridge/scene_driver.h>
 
 #include <cmath>
@@ -15,7 +16,7 @@ namespace livebridge
                      const std::string     &output_directory)
   {
     dealii::Timer       timer;
-    const double        b = parameters.geometry.plate_gap();
+    const double        b  = parameters.geometry.plate_gap();
     const double        V0 = parameters.geometry.initial_volume();
     const CylinderModel model(parameters.biology, b, V0);
     TimeSeriesWriter    series(output_directory + "/timeseries.csv");
@@ -28,16 +29,16 @@ namespace livebridge
     if (result.ruptured)
       result.t_rupture = t_rupture;
 
-    const double dt      = parameters.output.interval;
-    const auto   n_steps = static_cast<long long>(std::floor(t_end / dt + 1e-9));
-    double       t_previous = 0.0;
-    const auto   record = [&](const double t) {
+    const double dt    = parameters.output.interval;
+    const auto n_steps = static_cast<long long>(std::floor(t_end / dt + 1e-9));
+    double     t_previous = 0.0;
+    const auto record     = [&](const double t) {
       ObservableRecord r;
-      r.t_h       = t;
-      r.R1_um     = model.radius(t);
-      r.R_neck_um = r.R1_um;
+      r.t_h              = t;
+      r.R1_um            = model.radius(t);
+      r.R_neck_um        = r.R1_um;
       r.r_contact_top_um = r.r_contact_bottom_um = r.R1_um;
-      r.R_film_top_um = r.R_film_bottom_um =
+      r.R_film_top_um                            = r.R_film_bottom_um =
         model.initial_radius() + parameters.biology.spreading_distance(t);
       r.V_bridge_um3 = model.volume(t);
       r.V_film_um3   = model.film_volume(t);
@@ -58,8 +59,11 @@ namespace livebridge
       record(t_end);
     --result.steps; // the initial state is not a step
 
-    write_summary(
-      parameters, series.records(), result, timer.wall_time(), output_directory);
+    write_summary(parameters,
+                  series.records(),
+                  result,
+                  timer.wall_time(),
+                  output_directory);
     return result;
   }
 
@@ -74,8 +78,8 @@ namespace livebridge
     JsonSummary s;
     s.add("level", parameters.model.level);
     s.add("dimension",
-          parameters.model.level == "phasefield" ? (long long)g.dimension :
-                                                   0LL);
+          parameters.model.level == "phasefield" ? (long long)g.dimension
+                                                 : 0LL);
     s.add("coordinates",
           parameters.model.level == "phasefield" ? g.coordinates : "reduced");
     s.add("R0_um", g.aggregate_radius);
@@ -83,8 +87,8 @@ namespace livebridge
     s.add("b_um", g.plate_gap());
     s.add("ruptured", result.ruptured);
     s.add("t_rupture_h",
-          result.ruptured ? std::optional<double>(result.t_rupture) :
-                            std::optional<double>());
+          result.ruptured ? std::optional<double>(result.t_rupture)
+                          : std::optional<double>());
     s.add("R1_star_um", radius_before_rupture(records, result));
     s.add("k_um_per_h", thinning_velocity(records, result));
     s.add("max_mass_balance_error", result.max_mass_balance_error);
@@ -101,14 +105,17 @@ namespace livebridge
     dealii::Timer timer;
     RunResult     result;
     const auto   &level = parameters.model.level;
-    if (level != "ode" && level != "quasistatic")
-      throw InputError(parameters.source() + ": parameter Model/Level = " +
-                       level +
-                       ": not available in this build (ode, quasistatic)");
+    if (level != "ode" && level != "quasistatic" && level != "phasefield")
+      throw InputError(parameters.source() +
+                       ": parameter Model/Level = " + level +
+                       ": not available in this build (ode, quasistatic, "
+                       "phasefield)");
     // Only now, with the input known to be good, touch the file system.
     std::filesystem::create_directories(output_directory);
     if (level == "ode")
       result = run_cylinder_model(parameters, output_directory);
+    else if (level == "phasefield")
+      result = run_phase_field(parameters, output_directory);
     else
       result = run_quasistatic_model(parameters, output_directory);
 

@@ -67,9 +67,9 @@ namespace livebridge
   YoungLaplaceBridge::YoungLaplaceBridge(const double       plate_gap,
                                          const double       contact_angle,
                                          const unsigned int n_steps)
-    : b(plate_gap)
-    , theta(contact_angle)
-    , n_steps(n_steps)
+      : b(plate_gap)
+      , theta(contact_angle)
+      , n_steps(n_steps)
   {
     if (!(plate_gap > 0) || !(contact_angle > 0 && contact_angle < PI))
       throw std::invalid_argument("YoungLaplaceBridge: need b > 0 and "
@@ -107,8 +107,8 @@ namespace livebridge
     store();
     for (unsigned int step = 0; step < n_steps; ++step)
       {
-        State        k1 = rhs(y, P), tmp;
-        const auto   add = [&](const State &k, const double a) {
+        State      k1  = rhs(y, P), tmp;
+        const auto add = [&](const State &k, const double a) {
           for (unsigned int c = 0; c < 7; ++c)
             tmp[c] = y[c] + a * k[c];
           return tmp;
@@ -158,11 +158,11 @@ namespace livebridge
                              const double V,
                              const double angle) const
   {
-    const double a = 0.5 * b; // length scale
-    const unsigned int n = fix_volume ? 3 : 2;
+    const double          a = 0.5 * b; // length scale
+    const unsigned int    n = fix_volume ? 3 : 2;
     std::array<double, 3> x{R1 / a, P * a, L / a};
-    const auto residual = [&](const std::array<double, 3> &u) {
-      const Shot shot = shoot(u[0] * a, u[1] / a, u[2] * a, false);
+    const auto            residual = [&](const std::array<double, 3> &u) {
+      const Shot            shot = shoot(u[0] * a, u[1] / a, u[2] * a, false);
       std::array<double, 3> F{nan, nan, nan};
       if (!shot.ok)
         return F;
@@ -175,7 +175,8 @@ namespace livebridge
       double s = 0;
       for (unsigned int i = 0; i < n; ++i)
         s += F[i] * F[i];
-      return std::isfinite(s) ? std::sqrt(s) : std::numeric_limits<double>::infinity();
+      return std::isfinite(s) ? std::sqrt(s)
+                              : std::numeric_limits<double>::infinity();
     };
     // Unknowns: (R1, P, L) when the volume is fixed, else (P, L).
     const unsigned int first = fix_volume ? 0 : 1;
@@ -183,8 +184,8 @@ namespace livebridge
     // The Jacobian of the last solve is reused (chord iterations) while it
     // contracts the residual fast enough; along a quasi-static evolution
     // consecutive solves are close, so most need no new Jacobian.
-    auto &cache = jacobian_cache[fix_volume ? 1 : 0];
-    std::array<double, 3> F = residual(x);
+    auto                 &cache = jacobian_cache[fix_volume ? 1 : 0];
+    std::array<double, 3> F     = residual(x);
     if (!std::isfinite(norm(F)))
       throw std::runtime_error("Young-Laplace shooting: initial guess fails");
     bool fresh = false;
@@ -195,8 +196,8 @@ namespace livebridge
             cache.J.reinit(n, n);
             for (unsigned int j = 0; j < n; ++j)
               {
-                const double h = 1e-6 * std::max(1.0, std::abs(x[first + j]));
-                auto xp = x, xm = x;
+                const double h  = 1e-6 * std::max(1.0, std::abs(x[first + j]));
+                auto         xp = x, xm = x;
                 xp[first + j] += h;
                 xm[first + j] -= h;
                 const auto Fp = residual(xp), Fm = residual(xm);
@@ -211,7 +212,7 @@ namespace livebridge
         for (unsigned int i = 0; i < n; ++i)
           step(i) = -F[i];
         cache.J.solve(step);
-        double damping = 1.0;
+        double damping  = 1.0;
         bool   accepted = false;
         for (; damping >= 1e-6; damping *= 0.5)
           {
@@ -250,10 +251,10 @@ namespace livebridge
   }
 
   BridgeProfile
-  YoungLaplaceBridge::continue_in_angle(double     R1,
-                                        double     P,
-                                        double     L,
-                                        const bool fix_volume,
+  YoungLaplaceBridge::continue_in_angle(double       R1,
+                                        double       P,
+                                        double       L,
+                                        const bool   fix_volume,
                                         const double V) const
   {
     // From the cylinder (theta = 90°) to theta in angle steps of at most
@@ -266,9 +267,8 @@ namespace livebridge
       step = std::copysign(max_step, step);
     while (!done)
       {
-        const double target = std::abs(theta - angle) <= std::abs(step) ?
-                                theta :
-                                angle + step;
+        const double target =
+          std::abs(theta - angle) <= std::abs(step) ? theta : angle + step;
         try
           {
             p     = newton(R1, P, L, fix_volume, V, target);
@@ -331,17 +331,18 @@ namespace livebridge
                                         const unsigned int   n_elements) const
   {
     // Profile quantities at arc length s by linear interpolation of nodes.
-    const unsigned int N = p.r.size() - 1;
-    const auto at = [&](const std::vector<double> &v, const double s) {
-      const double x = std::clamp(s / p.L * N, 0.0, double(N));
+    const unsigned int N  = p.r.size() - 1;
+    const auto         at = [&](const std::vector<double> &v, const double s) {
+      const double       x = std::clamp(s / p.L * N, 0.0, double(N));
       const unsigned int i = std::min<unsigned int>(N - 1, std::floor(x));
       return v[i] + (x - i) * (v[i + 1] - v[i]);
     };
-    const unsigned int n_nodes = n_elements + 1;
-    const double       h       = p.L / n_elements;
+    const unsigned int         n_nodes = n_elements + 1;
+    const double               h       = p.L / n_elements;
     dealii::FullMatrix<double> K(n_nodes, n_nodes), M(n_nodes, n_nodes);
     dealii::Vector<double>     c(n_nodes);
-    const double gauss[2] = {0.5 - 0.5 / std::sqrt(3.0), 0.5 + 0.5 / std::sqrt(3.0)};
+    const double               gauss[2] = {0.5 - 0.5 / std::sqrt(3.0),
+                                           0.5 + 0.5 / std::sqrt(3.0)};
     for (unsigned int e = 0; e < n_elements; ++e)
       for (const double xi : gauss)
         {
@@ -349,8 +350,8 @@ namespace livebridge
           const double r     = at(p.r, s);
           const double psi   = at(p.psi, s);
           const double k_phi = std::sin(psi) / r, k_m = p.P - k_phi;
-          const double B2    = k_m * k_m + k_phi * k_phi;
-          const double w     = 0.5 * h * r; // weight times r
+          const double B2     = k_m * k_m + k_phi * k_phi;
+          const double w      = 0.5 * h * r; // weight times r
           const double phi[2] = {1.0 - xi, xi}, dphi[2] = {-1.0 / h, 1.0 / h};
           for (unsigned int i = 0; i < 2; ++i)
             {
@@ -418,8 +419,8 @@ namespace livebridge
       return guess;
     };
     const auto volume_slope = [&](const double R) {
-      const double delta = 1e-5 * R;
-      const double V_plus = at(R + delta).volume;
+      const double delta   = 1e-5 * R;
+      const double V_plus  = at(R + delta).volume;
       const double V_minus = at(R - delta).volume;
       at(R);
       return (V_plus - V_minus) / (2 * delta);
@@ -428,33 +429,33 @@ namespace livebridge
       return antisymmetric_indicator(at(R));
     };
     // Illinois-type regula falsi between R values with opposite signs.
-    const auto root = [&](const auto &f, double lo, double hi, double f_lo,
-                          double f_hi) {
-      for (unsigned int it = 0; it < 200 && std::abs(hi - lo) > 1e-11 * b;
-           ++it)
-        {
-          double R = (f_lo * hi - f_hi * lo) / (f_lo - f_hi);
-          if (!(R > std::min(lo, hi) && R < std::max(lo, hi)) || it % 4 == 3)
-            R = 0.5 * (lo + hi);
-          const double f_R = f(R);
-          if (f_R * f_lo > 0)
-            {
-              lo   = R;
-              f_lo = f_R;
-            }
-          else
-            {
-              hi   = R;
-              f_hi = f_R;
-            }
-        }
-      return 0.5 * (lo + hi);
-    };
+    const auto root =
+      [&](const auto &f, double lo, double hi, double f_lo, double f_hi) {
+        for (unsigned int it = 0; it < 200 && std::abs(hi - lo) > 1e-11 * b;
+             ++it)
+          {
+            double R = (f_lo * hi - f_hi * lo) / (f_lo - f_hi);
+            if (!(R > std::min(lo, hi) && R < std::max(lo, hi)) || it % 4 == 3)
+              R = 0.5 * (lo + hi);
+            const double f_R = f(R);
+            if (f_R * f_lo > 0)
+              {
+                lo   = R;
+                f_lo = f_R;
+              }
+            else
+              {
+                hi   = R;
+                f_hi = f_R;
+              }
+          }
+        return 0.5 * (lo + hi);
+      };
 
-    const double dR      = 0.01 * start.R1;
-    double       R_prev  = start.R1;
-    double       a_prev  = antisymmetric(R_prev);
-    double       d_prev  = volume_slope(R_prev);
+    const double dR     = 0.01 * start.R1;
+    double       R_prev = start.R1;
+    double       a_prev = antisymmetric(R_prev);
+    double       d_prev = volume_slope(R_prev);
     if (d_prev <= 0)
       throw std::runtime_error("stability_limit: start is not on the "
                                "stable branch (dV/dR1 <= 0)");
@@ -465,10 +466,10 @@ namespace livebridge
         const double R = start.R1 - i * dR;
         if (R <= 1e-3 * b || i > 5000)
           throw std::runtime_error("stability limit not found");
-        const double a = antisymmetric(R);
-        const double d = volume_slope(R);
-        const bool anti_event = a * a_prev <= 0;
-        const bool fold_event = d * d_prev <= 0;
+        const double a          = antisymmetric(R);
+        const double d          = volume_slope(R);
+        const bool   anti_event = a * a_prev <= 0;
+        const bool   fold_event = d * d_prev <= 0;
         if (anti_event || fold_event)
           {
             double R_anti = -1, R_fold = -1;

@@ -36,8 +36,8 @@ namespace
           {
             if (!std::getline(row, cell, ','))
               cell.clear();
-            columns[name].push_back(cell.empty() ? std::nan("") :
-                                                   std::stod(cell));
+            columns[name].push_back(cell.empty() ? std::nan("")
+                                                 : std::stod(cell));
           }
       }
     return columns;
@@ -46,8 +46,8 @@ namespace
   std::string
   scratch_directory(const std::string &name)
   {
-    const auto dir = std::filesystem::temp_directory_path() /
-                     ("livebridge_test_" + name);
+    const auto dir =
+      std::filesystem::temp_directory_path() / ("livebridge_test_" + name);
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     return dir.string();
@@ -65,10 +65,11 @@ TEST(Quasistatic, NinetyDegreesReproducesTheCylinderModel)
       p.mechanics.contact_angle_degrees = 90;
       p.time.end_time                   = 40;
       p.output.interval                 = 2;
-      const std::string dir = scratch_directory("qs90");
-      const RunResult   r   = run_quasistatic_model(p, dir);
-      const auto        ts  = read_csv(dir + "/timeseries.csv");
-      const CylinderModel ode(p.biology, p.geometry.plate_gap(),
+      const std::string   dir           = scratch_directory("qs90");
+      const RunResult     r             = run_quasistatic_model(p, dir);
+      const auto          ts            = read_csv(dir + "/timeseries.csv");
+      const CylinderModel ode(p.biology,
+                              p.geometry.plate_gap(),
                               p.geometry.initial_volume());
       ASSERT_EQ(ts.at("t_h").size(), 21u);
       for (std::size_t i = 0; i < ts.at("t_h").size(); ++i)
@@ -93,9 +94,9 @@ TEST(Quasistatic, SmallBridgeRupturesAtThePlateauRayleighLimit)
   p.geometry.finalize("test");
   p.mechanics.contact_angle_degrees = 90;
   p.time.end_time                   = 100;
-  const std::string   dir = scratch_directory("qs_rupture");
-  const RunResult     r   = run_quasistatic_model(p, dir);
-  const double        b   = p.geometry.plate_gap();
+  const std::string   dir           = scratch_directory("qs_rupture");
+  const RunResult     r             = run_quasistatic_model(p, dir);
+  const double        b             = p.geometry.plate_gap();
   const CylinderModel ode(p.biology, b, p.geometry.initial_volume());
   ASSERT_TRUE(r.ruptured);
   const double t_ode = ode.rupture_time(b / PI);
@@ -111,12 +112,12 @@ TEST(Quasistatic, WettingBridgeIsConcaveAndBalancesVolume)
   p.geometry.finalize("test");
   p.mechanics.contact_angle_degrees = 60;
   p.time.end_time                   = 10;
-  const std::string dir = scratch_directory("qs60");
-  const RunResult   r   = run_quasistatic_model(p, dir);
-  const auto        ts  = read_csv(dir + "/timeseries.csv");
+  const std::string dir             = scratch_directory("qs60");
+  const RunResult   r               = run_quasistatic_model(p, dir);
+  const auto        ts              = read_csv(dir + "/timeseries.csv");
   for (std::size_t i = 0; i < ts.at("t_h").size(); ++i)
     {
-      EXPECT_LT(ts.at("R2_um")[i], 0.0);                              // concave
+      EXPECT_LT(ts.at("R2_um")[i], 0.0);                          // concave
       EXPECT_GT(ts.at("r_contact_top_um")[i], ts.at("R1_um")[i]); // foot wider
       EXPECT_NEAR(ts.at("R_neck_um")[i], ts.at("R1_um")[i], 1e-9);
     }

@@ -39,8 +39,8 @@ TEST(YoungLaplace, ZeroPressureBridgeIsACatenoid)
 {
   // A catenoid r = a cosh(z/a) meets the plates z = +-b/2 at the angle
   // psi with tan(psi) = 1/sinh(b/(2a)); its midplane radius is a.
-  const double a = 100.0, b = 150.0;
-  const double psi_top = std::atan2(1.0, std::sinh(0.5 * b / a));
+  const double             a = 100.0, b = 150.0;
+  const double             psi_top = std::atan2(1.0, std::sinh(0.5 * b / a));
   const YoungLaplaceBridge bridge(b, psi_top);
   const BridgeProfile      p = bridge.solve_for_midplane_radius(a);
   EXPECT_NEAR(p.P, 0.0, 1e-10 / a);
@@ -94,16 +94,16 @@ TEST(YoungLaplace, StabilityLimitAgreesWithEigenvaluesOfSecondVariation)
       // The starting bridge is stable in both parities...
       EXPECT_GT(bridge.lowest_eigenvalue(start, true), 0) << theta;
       EXPECT_GT(bridge.lowest_eigenvalue(start, false), 0) << theta;
-      const StabilityLimit limit = bridge.stability_limit(start);
-      const bool symmetric = limit.mode == "fold";
+      const StabilityLimit limit     = bridge.stability_limit(start);
+      const bool           symmetric = limit.mode == "fold";
       // ...and at the limit found by the criterion, the lowest eigenvalue of
       // the unstable parity crosses zero: slightly fatter is stable,
       // slightly thinner unstable.
-      const double        dR     = 1e-3 * limit.R1;
-      const BridgeProfile fatter = bridge.solve_for_midplane_radius(
-        limit.R1 + dR, limit.profile);
-      const BridgeProfile thinner = bridge.solve_for_midplane_radius(
-        limit.R1 - dR, limit.profile);
+      const double        dR = 1e-3 * limit.R1;
+      const BridgeProfile fatter =
+        bridge.solve_for_midplane_radius(limit.R1 + dR, limit.profile);
+      const BridgeProfile thinner =
+        bridge.solve_for_midplane_radius(limit.R1 - dR, limit.profile);
       const double lam_fat  = bridge.lowest_eigenvalue(fatter, symmetric);
       const double lam_thin = bridge.lowest_eigenvalue(thinner, symmetric);
       EXPECT_GT(lam_fat, 0) << "theta = " << theta << " " << limit.mode;
@@ -123,8 +123,8 @@ TEST(YoungLaplace, StabilityLimitAgreesWithEigenvaluesOfSecondVariation)
       if (theta >= 40)
         EXPECT_EQ(limit.mode, "antisymmetric");
       std::cout << "theta = " << theta << ": " << limit.mode
-                << " limit V_min = " << limit.volume << " um^3, R1 = "
-                << limit.R1 << " um, eigenvalue zero at R1 = " << R_zero
-                << '\n';
+                << " limit V_min = " << limit.volume
+                << " um^3, R1 = " << limit.R1
+                << " um, eigenvalue zero at R1 = " << R_zero << '\n';
     }
 }

@@ -40,8 +40,8 @@ namespace livebridge
     double
     spreading_velocity_at(const double t) const
     {
-      return t < early_phase_duration ? early_spreading_velocity :
-                                        spreading_velocity;
+      return t < early_phase_duration ? early_spreading_velocity
+                                      : spreading_velocity;
     }
     /** Distance a film front has advanced by time t [µm]. */
     double

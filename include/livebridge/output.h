@@ -101,6 +101,6 @@ namespace livebridge
 
   /** Write a ParaView .pvd collection of (time, file name) pairs. */
   void
-  write_pvd(const std::string                                   &path,
+  write_pvd(const std::string                                 &path,
             const std::vector<std::pair<double, std::string>> &entries);
 } // namespace livebridge

@@ -43,11 +43,11 @@ namespace livebridge
     }
 
   private:
-    const BiologyParameters    biology;
-    const YoungLaplaceBridge   young_laplace;
-    mutable BridgeProfile      last_shape;
-    mutable bool               have_shape = false;
-    mutable StabilityLimit     limit;
-    mutable bool               have_limit = false;
+    const BiologyParameters  biology;
+    const YoungLaplaceBridge young_laplace;
+    mutable BridgeProfile    last_shape;
+    mutable bool             have_shape = false;
+    mutable StabilityLimit   limit;
+    mutable bool             have_limit = false;
   };
 } // namespace livebridge

@@ -6,6 +6,7 @@
 #include <livebridge/geometry.h>
 #include <livebridge/mechanics.h>
 #include <livebridge/output.h>
+#include <livebridge/phase_field/parameters.h>
 
 #include <string>
 #include <vector>
@@ -76,6 +77,8 @@ namespace livebridge
     MechanicsParameters mechanics;
     TimeParameters      time;
     OutputParameters    output;
+    /** Phase-field level: Phase field, Mesh, Initial condition sections. */
+    phase_field::PhaseFieldParameters phase_field;
 
     /** The underlying handler; extra modules declare their sections here. */
     dealii::ParameterHandler prm;

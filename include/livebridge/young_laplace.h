@@ -18,9 +18,9 @@ namespace livebridge
    */
   struct BridgeProfile
   {
-    double R1 = 0;  ///< mid-plane radius [µm]
-    double P  = 0;  ///< curvature sum 2H [1/µm]
-    double L  = 0;  ///< arc length mid-plane -> plate [µm]
+    double R1             = 0; ///< mid-plane radius [µm]
+    double P              = 0; ///< curvature sum 2H [1/µm]
+    double L              = 0; ///< arc length mid-plane -> plate [µm]
     double volume         = 0; ///< whole bridge [µm^3]
     double free_area      = 0; ///< tissue-medium area [µm^2]
     double contact_radius = 0; ///< radius of the foot on each plate [µm]
@@ -68,7 +68,8 @@ namespace livebridge
      * @param contact_angle theta [rad], in (0, pi)
      * @param n_steps RK4 steps per half meridian
      */
-    YoungLaplaceBridge(double plate_gap, double contact_angle,
+    YoungLaplaceBridge(double       plate_gap,
+                       double       contact_angle,
                        unsigned int n_steps = 400);
 
     /** Equilibrium with mid-plane radius R1 (a point of the family). */
@@ -102,8 +103,9 @@ namespace livebridge
      * (independent of the shooting criterion). [1/µm^2]
      */
     double
-    lowest_eigenvalue(const BridgeProfile &profile, bool symmetric,
-                      unsigned int n_elements = 400) const;
+    lowest_eigenvalue(const BridgeProfile &profile,
+                      bool                 symmetric,
+                      unsigned int         n_elements = 400) const;
 
     /**
      * Walk the family from @p start (a stable bridge) towards smaller R1
@@ -130,17 +132,22 @@ namespace livebridge
     BridgeProfile
     make_profile(const Shot &shot, double R1, double P, double L) const;
     BridgeProfile
-    continue_in_angle(double R1, double P, double L, bool fix_volume,
-                      double V) const;
+    continue_in_angle(double R1, double P, double L, bool fix_volume, double V)
+      const;
     BridgeProfile
-    newton(double R1, double P, double L, bool fix_volume, double V,
+    newton(double R1,
+           double P,
+           double L,
+           bool   fix_volume,
+           double V,
            double angle) const;
 
     const double       b;
     const double       theta;
     const unsigned int n_steps;
 
-    /** LU-factorised Jacobians of the last Newton solves (R1 fixed / V fixed). */
+    /** LU-factorised Jacobians of the last Newton solves (R1 fixed / V fixed).
+     */
     struct JacobianCache
     {
       dealii::LAPACKFullMatrix<double> J;

@@ -171,7 +171,13 @@ namespace livebridge
       {
         return triangulation.n_global_levels();
       }
-      /** Smallest cell diameter on the finest level (global). */
+      /** Change the interface refinement level (before the initial state). */
+      void
+      set_max_level(const unsigned int level)
+      {
+        settings.max_level = level;
+      }
+      /** Smallest vertex distance of the active cells (global). */
       double
       min_cell_size() const;
       const Vector &
