@@ -54,6 +54,9 @@ namespace livebridge
     data_out.attach_triangulation(mesh);
     data_out.add_data_vector(curvature, "meridional_curvature");
     data_out.build_patches();
+    DataOutBase::VtkFlags flags;
+    flags.compression_level = DataOutBase::VtkFlags::best_speed;
+    data_out.set_flags(flags);
     char name[64];
     std::snprintf(name, sizeof(name), "profile_%05zu.vtu", entries.size());
     std::ostringstream vtu;

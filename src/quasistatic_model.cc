@@ -80,45 +80,67 @@ namespace livebridge
     using VectorType = dealii::Vector<double>;
 
     /**
-     * Integrate y = (V, int growth, V_film) from t0 to t1 with ARKODE
-     * (explicit adaptive Runge-Kutta); returns the number of steps taken.
+     * ARKODE (explicit adaptive Runge-Kutta) on y = (V, int growth, V_film)
+     * over [t0, t1], calling @p output at every multiple of @p period.
+     * Returns the number of steps.
      */
     long
-    integrate(const QuasistaticBridge &model,
-              VectorType              &y,
-              const double             t0,
-              const double             t1,
-              double                  &last_step)
+    integrate(
+      const QuasistaticBridge                                       &model,
+      VectorType                                                    &y,
+      const double                                                   t0,
+      const double                                                   t1,
+      const double                                                   period,
+      const std::function<void(double, const VectorType &, double)> &output)
     {
       if (t1 <= t0)
         return 0;
-      dealii::SUNDIALS::ARKode<VectorType>::AdditionalData data(
-        t0,
-        t1,
-        std::min(1e-2, t1 - t0),
-        t1 - t0,
-        1e-10,
-        5,
-        10,
-        false,
-        false,
-        false,
-        1e-7,
-        1e-11);
-      dealii::SUNDIALS::ARKode<VectorType> ode(data);
+      dealii::SUNDIALS::ARKode<VectorType> ode(
+        dealii::SUNDIALS::ARKode<VectorType>::AdditionalData(t0,
+                                                             t1,
+                                                             std::min(1e-2,
+                                                                      t1 - t0),
+                                                             period,
+                                                             1e-10,
+                                                             5,
+                                                             10,
+                                                             false,
+                                                             false,
+                                                             false,
+                                                             1e-7,
+                                                             1e-11));
       ode.explicit_function =
-        [&](const double t, const VectorType &u, VectorType &f) {
+        [&model](const double t, const VectorType &u, VectorType &f) {
           const auto [growth, loss] = model.growth_and_loss(t, u[0]);
           f[0]                      = growth - loss;
           f[1]                      = growth;
           f[2]                      = loss;
           return 0;
         };
+      if (output)
+        ode.output_step =
+          [&](const double t, const VectorType &u, const unsigned int step) {
+            double h = 0;
+            ARKStepGetLastStep(ode.get_arkode_memory(), &h);
+            if (step > 0)
+              output(t, u, h);
+          };
       ode.solve_ode(y);
       long n = 0;
       ARKStepGetNumSteps(ode.get_arkode_memory(), &n);
-      ARKStepGetLastStep(ode.get_arkode_memory(), &last_step);
       return n;
+    }
+
+    /** y at t1 from (t0, y), no output. */
+    VectorType
+    integrate(const QuasistaticBridge &model,
+              const VectorType        &y,
+              const double             t0,
+              const double             t1)
+    {
+      VectorType u = y;
+      integrate(model, u, t0, t1, t1 - t0, {});
+      return u;
     }
   } // namespace
 
@@ -158,7 +180,7 @@ namespace livebridge
       r.V_film_um3          = y[2];
       r.energy = sigma * (p.free_area - std::cos(theta) * 2.0 * PI *
                                           p.contact_radius * p.contact_radius);
-      r.dt_h   = last_step;
+      r.dt_h = series.records().empty() ? 0.0 : t - series.records().back().t_h;
       r.wall_s = timer.wall_time();
       series.append(r);
       profiles.write(t, p);
@@ -176,34 +198,45 @@ namespace livebridge
     else
       {
         record(0.0);
-        const double dt = parameters.output.interval;
-        double       t  = 0.0;
-        while (t < parameters.time.end_time * (1 - 1e-14))
-          {
-            const double t_next = std::min(t + dt, parameters.time.end_time);
-            VectorType   y_next = y;
-            result.steps += integrate(model, y_next, t, t_next, last_step);
-            if (y_next[0] < V_min)
+        // One ARKODE run over the whole interval; at each output time either
+        // record the state or, once V has fallen below V_min, locate the
+        // crossing by bisection on fresh integrations from the last output
+        // (the rates are continued at V_min beyond it, so the solver itself
+        // is not disturbed).
+        double     t_last = 0.0;
+        VectorType y_last = y;
+        const auto output =
+          [&](const double t, const VectorType &u, const double step) {
+            last_step = step;
+            if (result.ruptured)
+              return;
+            if (u[0] >= V_min)
               {
-                // Locate V(t) = V_min by bisection on fresh integrations.
-                double lo = t, hi = t_next;
-                while (hi - lo > 1e-9 * std::max(1.0, hi))
-                  {
-                    const double mid = 0.5 * (lo + hi);
-                    VectorType   u   = y;
-                    integrate(model, u, t, mid, last_step);
-                    (u[0] < V_min ? hi : lo) = mid;
-                  }
-                integrate(model, y, t, hi, last_step);
-                result.ruptured  = true;
-                result.t_rupture = hi;
-                record(hi);
-                break;
+                y      = u;
+                t_last = t;
+                y_last = u;
+                record(t);
+                return;
               }
-            y = y_next;
-            t = t_next;
-            record(t);
-          }
+            double lo = t_last, hi = t;
+            while (hi - lo > 1e-9 * std::max(1.0, hi))
+              {
+                const double mid = 0.5 * (lo + hi);
+                (integrate(model, y_last, t_last, mid)[0] < V_min ? hi : lo) =
+                  mid;
+              }
+            y                = integrate(model, y_last, t_last, hi);
+            result.ruptured  = true;
+            result.t_rupture = hi;
+            record(hi);
+          };
+        VectorType u = y;
+        result.steps = integrate(model,
+                                 u,
+                                 0.0,
+                                 parameters.time.end_time,
+                                 parameters.output.interval,
+                                 output);
       }
     write_summary(parameters,
                   series.records(),
