@@ -53,6 +53,7 @@ namespace livebridge
     mechanics.declare(prm);
     time.declare(prm);
     output.declare(prm);
+    film.declare(prm);
     phase_field.declare(prm);
     geometry.finalize(source_file);
   }

@@ -3,6 +3,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <livebridge/biology.h>
+#include <livebridge/film.h>
 #include <livebridge/geometry.h>
 #include <livebridge/mechanics.h>
 #include <livebridge/output.h>
@@ -77,6 +78,7 @@ namespace livebridge
     MechanicsParameters mechanics;
     TimeParameters      time;
     OutputParameters    output;
+    FilmParameters      film;
     /** Phase-field level: Phase field, Mesh, Initial condition sections. */
     phase_field::PhaseFieldParameters phase_field;
 

@@ -1,0 +1,120 @@
+#pragma once
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <livebridge/biology.h>
+
+#include <vector>
+
+namespace livebridge
+{
+  /** Numerical parameters of the monolayer films ("Film" section). */
+  struct FilmParameters
+  {
+    /** Regularising diffusivity D_f [µm^2/h]. */
+    double diffusivity = 0.0;
+    /** Spacing of the radial film mesh [µm]. */
+    double mesh_spacing = 2.0;
+
+    void
+    declare(dealii::ParameterHandler &prm);
+  };
+
+  /**
+   * The active spreading film on one plate of an axisymmetric scene: the
+   * monolayer density rho(r, t) in [0, 1] obeys (DESIGN.md §3)
+   *   d_t rho + (1/r) d_r (r rho v_s) = D_f (1/r) d_r (r d_r rho)
+   *                                     + alpha rho (1 - rho),
+   * with rho = 1 under the bridge foot (r <= r_root), i.e. the film is
+   * rooted at the contact line and fed by the flux 2 pi r_root h v_s.
+   *
+   * Scheme: characteristics at Courant number one on a uniform radial mesh
+   * (dt = dr / v_s): advection is a shift by one node, exact, so the front
+   * moves at exactly v_s and carries no numerical diffusion (which would
+   * speed up the logistic front by 2 sqrt(D alpha)). Along a
+   * characteristic r rho is conserved without growth (dilution), the
+   * logistic growth is integrated exactly, and D_f > 0 adds an implicit,
+   * conservative diffusion step. Every transfer of volume is booked, so the
+   * film's volume balance closes to round-off. Units: µm, h.
+   */
+  class RadialFilm
+  {
+  public:
+    /**
+     * @param r_root initial foot radius [µm]
+     * @param r_max extent of the film mesh [µm]
+     */
+    RadialFilm(const BiologyParameters &biology,
+               const FilmParameters    &parameters,
+               double                   r_root,
+               double                   r_max);
+
+    /**
+     * Advance to (at most) time @p t with the foot at @p r_root; the film
+     * moves in whole steps of dr / v_s, so its own time lags t by less than
+     * one step.
+     */
+    void
+    advance_to(double t, double r_root);
+
+    /** Film time [h]. */
+    double
+    time() const
+    {
+      return t_film;
+    }
+    /**
+     * Leading edge of the film [µm]: the outermost crossing of
+     * rho = edge_density. This is R_film. The rho = 1/2 contour of
+     * DESIGN.md §5 is not used: the outward flow dilutes rho like
+     * r_root/r, so near the bridge the density at the edge drops below 1/2
+     * and that contour lags the cells' edge (docs/model.md, §3).
+     */
+    double
+    front_radius() const;
+    /** Outermost rho = 1/2 crossing [µm] (for comparison). */
+    double
+    half_density_radius() const;
+    /** Density that marks the film's leading edge. */
+    static constexpr double edge_density = 0.05;
+    /** Film volume h int_{r > r_root} rho 2 pi r dr [µm^3]. */
+    double
+    volume() const;
+    /** Volume fed in from the root so far [µm^3]. */
+    double
+    root_inflow() const
+    {
+      return inflow;
+    }
+    /** Volume grown inside the film so far [µm^3]. */
+    double
+    grown() const
+    {
+      return growth;
+    }
+    /** |V_film - V_film(0) - inflow - grown| / max(V_film, 1) */
+    double
+    balance_error() const;
+    /** Number of film steps taken. */
+    unsigned int
+    steps() const
+    {
+      return n_steps;
+    }
+
+  private:
+    void
+    step(double dt);
+    /** Set rho = 1 under the foot; book the volume that changes hands. */
+    void
+    set_root(double r_root);
+
+    const BiologyParameters biology;
+    const FilmParameters    parameters;
+    const double            dr;
+    std::vector<double>     r, rho;
+    unsigned int            root_node; ///< nodes 0..root_node are the foot
+    double                  t_film = 0, inflow = 0, growth = 0, initial = 0;
+    unsigned int            n_steps = 0;
+  };
+} // namespace livebridge
