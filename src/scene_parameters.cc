@@ -54,6 +54,7 @@ namespace livebridge
     time.declare(prm);
     output.declare(prm);
     film.declare(prm);
+    nutrient.declare(prm);
     phase_field.declare(prm);
     geometry.finalize(source_file);
   }

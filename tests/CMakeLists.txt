@@ -3,8 +3,10 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 file(GLOB LIVEBRIDGE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cc)
-add_executable(livebridge_tests ${LIVEBRIDGE_TEST_SOURCES})
-target_link_libraries(livebridge_tests livebridge_core GTest::gtest_main)
+# deal.II's parallel classes need MPI: a main that initialises it.
+add_executable(livebridge_tests ${LIVEBRIDGE_TEST_SOURCES}
+  ${CMAKE_CURRENT_SOURCE_DIR}/phase_field/gtest_mpi_main.cc)
+target_link_libraries(livebridge_tests livebridge_core GTest::gtest)
 deal_ii_setup_target(livebridge_tests)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   target_compile_options(livebridge_tests PRIVATE -g0)
@@ -21,3 +23,23 @@ add_test(NAME cli_bad_input
 add_test(NAME parameter_docs
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_parameter_docs.sh
           $<TARGET_FILE:livebridge> ${CMAKE_SOURCE_DIR})
+
+# Phase-field core (issue 3): GoogleTest with an MPI-initialising main, so
+# the same executable also runs under mpirun.
+file(GLOB LIVEBRIDGE_PF_TEST_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/phase_field/test_*.cc)
+add_executable(livebridge_pf_tests ${LIVEBRIDGE_PF_TEST_SOURCES}
+  ${CMAKE_CURRENT_SOURCE_DIR}/phase_field/gtest_mpi_main.cc)
+target_link_libraries(livebridge_pf_tests livebridge_core GTest::gtest)
+deal_ii_setup_target(livebridge_pf_tests)
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  target_compile_options(livebridge_pf_tests PRIVATE -g0)
+endif()
+gtest_discover_tests(livebridge_pf_tests
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+  TEST_PREFIX "pf."
+  DISCOVERY_TIMEOUT 60)
+add_test(NAME pf.np2_equals_np1
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/phase_field/np2_equals_np1.sh
+          $<TARGET_FILE:livebridge> ${CMAKE_SOURCE_DIR}
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -6,6 +6,7 @@
 #include <livebridge/film.h>
 #include <livebridge/geometry.h>
 #include <livebridge/mechanics.h>
+#include <livebridge/nutrient.h>
 #include <livebridge/output.h>
 #include <livebridge/phase_field/parameters.h>
 
@@ -79,6 +80,7 @@ namespace livebridge
     TimeParameters      time;
     OutputParameters    output;
     FilmParameters      film;
+    NutrientParameters  nutrient;
     /** Phase-field level: Phase field, Mesh, Initial condition sections. */
     phase_field::PhaseFieldParameters phase_field;
 

@@ -331,6 +331,22 @@ namespace livebridge
                 neck = neck ? std::min(*neck, *r) : *r;
             }
           m.R_neck = neck;
+          if (settings.axisymmetric)
+            {
+              // trapezoid rule on nz2 intervals (the contour is smooth)
+              const unsigned int nz2 = 400;
+              double             V   = 0;
+              for (unsigned int k = 0; k <= nz2; ++k)
+                {
+                  const double z =
+                    -b / 2 + b * (k == 0 ? 1e-9 : k == nz2 ? 1 - 1e-9 : double(k) / nz2);
+                  const auto   r = radius_at(seg, z);
+                  const double w = (k == 0 || k == nz2) ? 0.5 : 1.0;
+                  if (r)
+                    V += w * numbers::PI * *r * *r * b / nz2;
+                }
+              m.enclosed_volume = V;
+            }
           if (m.R1 && *m.R1 > 0)
             {
               std::vector<std::array<double, 2>> mid;

@@ -32,10 +32,10 @@ namespace livebridge
                                     const CahnHilliardSettings &s)
       : mpi_communicator(comm)
       , settings(s)
-      , triangulation(comm,
-                      typename Triangulation<dim>::MeshSmoothing(
-                        Triangulation<dim>::smoothing_on_refinement |
-                        Triangulation<dim>::smoothing_on_coarsening))
+      // Only the 2:1 balance that p4est enforces globally: the other
+      // smoothing flags act on each rank's part and make the mesh depend
+      // on the partition (np = 2 must equal np = 1).
+      , triangulation(comm, Triangulation<dim>::limit_level_difference_at_vertices)
       , fe(FE_Q<dim>(s.degree), 2)
       , dof_handler(triangulation)
     {}

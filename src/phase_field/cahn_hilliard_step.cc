@@ -24,34 +24,38 @@ namespace livebridge
      * explicit. The wetting energy f_w(s), s = (phi-ca)/(cb-ca), gets the
      * stabiliser S psi^2/2 (convex part f_w + S psi^2/2 implicit,
      * -S psi^2/2 explicit), S = 3 sigma |cos theta| / d^2, which makes the
-     * implicit part convex for s in [-1/2, 3/2].
+     * implicit part convex for s in [-1/2, 3/2]. Without splitting
+     * (fully implicit backward Euler) f' and f_w' are taken at phi^{n+1}.
      */
     struct SplitEnergy
     {
       explicit SplitEnergy(const CahnHilliardSettings &s)
-        : A(s.A)
+        : split(s.convex_splitting)
+        , A(s.A)
         , m(0.5 * (s.c_alpha + s.c_beta))
         , d(0.5 * (s.c_beta - s.c_alpha))
         , wet(s.wetting ? s.sigma * s.cos_theta : 0.0)
-        , S(s.wetting ? 3.0 * std::abs(s.sigma * s.cos_theta) / (d * d) : 0.0)
+        , S(s.wetting && s.convex_splitting ?
+              3.0 * std::abs(s.sigma * s.cos_theta) / (d * d) :
+              0.0)
       {}
       // bulk
       double
       implicit_derivative(const double phi) const
       {
         const double psi = phi - m;
-        return 4 * A * psi * psi * psi;
+        return 4 * A * psi * psi * psi - (split ? 0.0 : 4 * A * d * d * psi);
       }
       double
       implicit_second(const double phi) const
       {
         const double psi = phi - m;
-        return 12 * A * psi * psi;
+        return 12 * A * psi * psi - (split ? 0.0 : 4 * A * d * d);
       }
       double
       explicit_derivative(const double phi_old) const
       {
-        return 4 * A * d * d * (phi_old - m);
+        return split ? 4 * A * d * d * (phi_old - m) : 0.0;
       }
       // wetting, s = (psi + d) / (2 d)
       double
@@ -71,6 +75,7 @@ namespace livebridge
       {
         return S * (phi_old - m);
       }
+      const bool   split;
       const double A, m, d, wet, S;
     };
 

@@ -69,6 +69,17 @@ namespace livebridge
         Patterns::Selection("direct|mumps"));
 
       prm.enter_subsection("Time stepping");
+      prm.add_parameter(
+        "Scheme",
+        scheme,
+        "'implicit': backward Euler with f' and the wetting term at the new "
+        "time (the minimising-movement step: a step is accepted only if the "
+        "free energy did not increase, else dt is cut), accurate and able to "
+        "jump to equilibrium with large steps. 'convex splitting': Eyre's "
+        "first-order splitting (quartic and stabilised wetting implicit, "
+        "concave parts explicit), unconditionally energy stable but slowed "
+        "by an O(A dt) error at large steps. See docs/numerics.md.",
+        Patterns::Selection("implicit|convex splitting"));
       prm.add_parameter("Initial time step",
                         initial_dt,
                         "[h] First time step (then error-controlled).",
@@ -100,11 +111,12 @@ namespace livebridge
                         "after this many iterations is cut in half.",
                         Patterns::Integer(1, 100));
       prm.add_parameter(
-        "Steady state rate",
-        steady_state_rate,
-        "[1/h] Stop before Time/End time once max |phi^{n+1}-phi^n|/dt is "
-        "below this (equilibrium reached); 0 never stops early.",
-        Patterns::Double(0.0, 1e12));
+        "Steady state change",
+        steady_state_change,
+        "[-] Stop before Time/End time once a step of the full 'Maximum time "
+        "step' changes phi by less than this in max norm (scaled to the "
+        "wells): equilibrium reached. 0 never stops early. Range 0-1.",
+        Patterns::Double(0.0, 1.0));
       prm.add_parameter("Maximum steps",
                         max_steps,
                         "[-] Stop after this many accepted steps (0: no "
@@ -169,8 +181,9 @@ namespace livebridge
         refinement_threshold,
         "[-] A cell belongs to the interface band (refined to Max level) when "
         "max over its nodes of phi(1-phi) (scaled to the wells) exceeds this; "
-        "other cells are coarsened to Min level. 1e-3 is a band of about "
-        "+-3.5 eps.",
+        "other cells are coarsened to Min level. 1e-2 is a band of about "
+        "+-2.3 eps; it must stay above the O(eps/R) shift of the bulk phases "
+        "(about eps/(12 R)), or the whole bulk is refined. Range 1e-12-0.25.",
         Patterns::Double(1e-12, 0.25));
       prm.leave_subsection();
 
@@ -179,10 +192,11 @@ namespace livebridge
         "Shape",
         shape,
         "Initial phi: 'compressed sphere' (barrel of volume 4/3 pi R0^3 "
-        "between the plates: a sphere of radius R0 cut by the plates, scaled "
-        "radially to keep the volume), 'cylinder' (radius sqrt(V0/(pi b)), "
-        "optionally perturbed), 'sessile cap' (spherical cap of volume V0 on "
-        "the bottom plate with angle 'Cap angle'), 'cosine' (PFHub 1 field "
+        "between the plates: a sphere of radius Rs >= R0 cut by the plates, "
+        "Rs chosen so that the cut sphere keeps V0), 'cylinder' (radius "
+        "sqrt(V0/(pi b)), optionally perturbed by 'Perturbation'), 'sessile cap' (spherical cap of volume "
+        "4/3 pi Rc^3, Rc = 'Cap radius', on the bottom plate with angle 'Cap "
+        "angle'), 'cosine' (PFHub 1 field "
         "c0 + a (cos(0.105x)cos(0.11y) + (cos(0.13x)cos(0.087y))^2 + "
         "cos(0.025x-0.15y)cos(0.07x-0.02y)) with x, y measured from the "
         "lower left corner).",
@@ -190,14 +204,29 @@ namespace livebridge
       prm.add_parameter("Perturbation",
                         perturbation,
                         "[-] Cylinder: relative amplitude a of the radius "
-                        "perturbation R(z) = R (1 + a cos(2 pi z/b)) (the "
-                        "mean radius is corrected to keep V0). Range -0.5-0.5.",
+                        "perturbation R(z) = R (1 + a sin(pi z/b)), the "
+                        "Plateau-Rayleigh mode between plates (the mean "
+                        "radius is corrected to keep V0). Range -0.5-0.5.",
                         Patterns::Double(-0.5, 0.5));
+      prm.add_parameter("Cylinder radius",
+                        cylinder_radius,
+                        "[µm] Cylinder: its mean radius; 0 takes "
+                        "sqrt(V0/(pi b)) from Geometry/Aggregate radius "
+                        "(slender cylinders, b/R > 2.4, need this since R0 "
+                        "must exceed b/2). Range 0-1e4.",
+                        Patterns::Double(0.0, 1e4));
       prm.add_parameter("Cap angle",
                         cap_angle,
                         "[degrees] Sessile cap: contact angle of the initial "
                         "cap (its volume is V0 = 4/3 pi R0^3). Range 10-170.",
                         Patterns::Double(10.0, 170.0));
+      prm.add_parameter("Cap radius",
+                        cap_radius,
+                        "[µm] Sessile cap: its volume is 4/3 pi Rc^3 with "
+                        "this Rc; 0 takes Geometry/Aggregate radius (which "
+                        "must exceed b/2, so a small drop under a far plate "
+                        "needs this). Range 0-1e4.",
+                        Patterns::Double(0.0, 1e4));
       prm.add_parameter("Cosine mean",
                         cosine_mean,
                         "[-] c0 of the cosine field (PFHub 1: 0.5).",

@@ -37,6 +37,7 @@ namespace livebridge
       s.refinement_threshold    = pf.refinement_threshold;
       s.mobility                = pf.mobility;
       s.degree                  = pf.degree;
+      s.convex_splitting        = pf.scheme == "convex splitting";
       s.linear_solver           = pf.linear_solver;
       s.newton_tolerance        = pf.newton_tolerance;
       s.max_newton              = pf.max_newton;
@@ -119,21 +120,25 @@ namespace livebridge
             {
               // sphere of radius Rs cut by the plates with volume V0
               const double Rs = std::sqrt((V0 / pi + b * b * b / 12) / b);
-              (void)R0;
               return from_distance(std::hypot(r, z) - Rs);
             }
           if (ic.shape == "cylinder")
             {
               const double a  = ic.perturbation;
-              const double Rm = std::sqrt(V0 / (pi * b * (1 + a * a / 2)));
+              const double Rm =
+                ic.cylinder_radius > 0 ?
+                  ic.cylinder_radius :
+                  std::sqrt(V0 / (pi * b * (1 + a * a / 2)));
               return from_distance(r - Rm * (1 + a * std::sin(pi * z / b)));
             }
           if (ic.shape == "sessile cap")
             {
               const double al = ic.cap_angle * pi / 180;
               const double c  = std::cos(al);
+              const double Rv = ic.cap_radius > 0 ? ic.cap_radius : R0;
+              const double Vc = 4.0 / 3.0 * pi * Rv * Rv * Rv;
               const double Rc =
-                std::cbrt(3 * V0 / (pi * (2 - 3 * c + c * c * c)));
+                std::cbrt(3 * Vc / (pi * (2 - 3 * c + c * c * c)));
               const double zc = -b / 2 - Rc * c;
               return from_distance(std::hypot(r, z - zc) - Rc);
             }
@@ -269,11 +274,21 @@ namespace livebridge
                     continue;
                   }
               }
-            const double rate = ch.max_change() / dt_try / scale;
+            const double F = ch.energy();
+            if (F > energy_prev + 1e-12 * std::abs(energy_prev) &&
+                dt_try > pf.min_dt)
+              {
+                // the step found a stationary point above phi^n: not the
+                // minimising movement; cut the step
+                ch.reject_step();
+                ++out.rejected_steps;
+                dt = dt_try / 4;
+                continue;
+              }
+            const double change = ch.max_change() / scale;
             t += dt_try;
             ++out.result.steps;
             last_dt = dt_try;
-            const double F = ch.energy();
             out.max_energy_increase =
               std::max(out.max_energy_increase,
                        (F - energy_prev) / std::abs(out.initial_energy));
@@ -292,7 +307,8 @@ namespace livebridge
                 ++out.remeshes;
                 energy_prev = ch.energy();
               }
-            if (pf.steady_state_rate > 0 && rate < pf.steady_state_rate)
+            if (pf.steady_state_change > 0 && change < pf.steady_state_change &&
+                dt_try >= pf.max_dt * (1 - 1e-12))
               stop = true;
             if (pf.max_steps > 0 && out.result.steps >= pf.max_steps)
               stop = true;

@@ -54,6 +54,9 @@ namespace livebridge
       /** Contact-line mobility Gamma_w; 0: static wetting condition. */
       double       contact_line_mobility = 0;
       unsigned int degree = 1;
+      /** true: Eyre convex splitting; false: fully implicit (minimising
+       *  movement) backward Euler, energy checked by the driver. */
+      bool         convex_splitting = false;
       std::string  linear_solver = "direct";
       double       newton_tolerance = 1e-9;
       unsigned int max_newton       = 12;
@@ -72,6 +75,10 @@ namespace livebridge
     struct ShapeMeasures
     {
       std::optional<double> R1, R_neck, R2, r_contact_top, r_contact_bottom;
+      /** Axisymmetric: volume pi int r(z)^2 dz enclosed by the outermost
+       *  phi = 1/2 contour (the sharp-interface volume; int phi differs by
+       *  the O(eps/R) amount dissolved in the bulk phases). */
+      std::optional<double> enclosed_volume;
       /** (r, z) points of the phi = 1/2 contour (2D only). */
       std::vector<std::array<double, 2>> contour;
     };

@@ -55,17 +55,20 @@ namespace livebridge
       /** Steps between mesh adaptations; 0: never adapt. */
       unsigned int refinement_interval = 5;
       /** phi(1-phi) above which a cell is in the interface band. */
-      double refinement_threshold = 1.0e-3;
+      double refinement_threshold = 1.0e-2;
 
       // --- Time stepping ---
+      /** implicit | convex splitting */
+      std::string scheme = "implicit";
       double initial_dt           = 1.0e-3;
       double min_dt               = 1.0e-8;
       double max_dt               = 1.0;
       double tolerance            = 1.0e-3;
       double newton_tolerance     = 1.0e-9;
       unsigned int max_newton     = 12;
-      /** Stop when max |phi^{n+1}-phi^n|/dt falls below this [1/h] (0: never). */
-      double steady_state_rate = 0.0;
+      /** Stop when a step of Maximum time step changes phi by less than
+       *  this (scaled to the wells) (0: never). */
+      double steady_state_change = 0.0;
       /** Maximum number of time steps (0: unlimited). */
       unsigned int max_steps = 0;
 
@@ -74,8 +77,12 @@ namespace livebridge
       std::string shape = "compressed sphere";
       /** Relative amplitude of a cos(2 pi z / b) perturbation of a cylinder. */
       double perturbation = 0.0;
+      /** Cylinder radius [µm]; 0: sqrt(V0/(pi b)). */
+      double cylinder_radius = 0.0;
       /** Initial contact angle of a sessile cap [degrees]. */
       double cap_angle = 90.0;
+      /** Sessile cap: radius of the sphere of equal volume [µm]; 0: R0. */
+      double cap_radius = 0.0;
       /** Mean value and amplitude of the cosine field (PFHub 1). */
       double cosine_mean = 0.5, cosine_amplitude = 0.01;
 

@@ -1,0 +1,118 @@
+#pragma once
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_vector.h>
+
+#include <livebridge/biology.h>
+
+#include <set>
+
+namespace livebridge
+{
+  /** Parameters of the nutrient field ("Nutrient" section). */
+  struct NutrientParameters
+  {
+    /** Diffusivity of the medium relative to the tissue [-]. */
+    double medium_diffusivity_ratio = 1000.0;
+
+    void
+    declare(dealii::ParameterHandler &prm);
+  };
+
+  /**
+   * Quasi-static nutrient and the growth it allows (DESIGN.md §3):
+   *   0 = div(D(phi) grad c) - phi c / lambda^2   in the domain,
+   *   D(phi) = beta / (beta phi + 1 - phi), the harmonic mixture (beta: Nutrient/Medium diffusivity
+   *            ratio; the stirred medium resupplies nutrient much faster
+   *            than diffusion through dense tissue, so c ~ 1 at the tissue
+   *            surface as the cylinder model assumes),
+   *   c = 1                            on the far boundary,
+   *   d_n c = 0                        on the plates (and the axis),
+   * so c decays over the penetration length lambda (Biology/Proliferation
+   * depth) inside the tissue, and the growth source is
+   *   Gamma = alpha phi c,   alpha = 1/t_d.
+   * For a bridge of radius R >> lambda, int Gamma = alpha 2 pi R b lambda:
+   * the cylinder model's growth term. Dimension-templated; with
+   * @p axisymmetric (dim = 2) every integral is r-weighted and reported
+   * integrals include the 2 pi. Q_p elements, CG + AMG (Trilinos ML).
+   */
+  template <int dim>
+  class NutrientSolver
+  {
+  public:
+    using Vector = dealii::TrilinosWrappers::MPI::Vector;
+
+    /**
+     * @param far_boundary_ids boundaries where c = 1 (the medium)
+     */
+    NutrientSolver(
+      const dealii::parallel::distributed::Triangulation<dim> &tria,
+      const BiologyParameters                                 &biology,
+      const NutrientParameters                                &parameters,
+      bool                                                     axisymmetric,
+      const std::set<dealii::types::boundary_id>              &far_boundary_ids,
+      unsigned int                                             degree = 1);
+
+    /** Distribute DoFs (call after every mesh change). */
+    void
+    setup();
+
+    /**
+     * Solve for c given the tissue fraction: component @p component of the
+     * ghosted FE field @p phase on @p phase_dof (same triangulation).
+     * An optional source f is added to the right-hand side (verification:
+     * -Lap c + phi c / lambda^2 = f). Returns CG iterations.
+     */
+    unsigned int
+    solve(const dealii::DoFHandler<dim> &phase_dof,
+          const Vector                  &phase,
+          unsigned int                   component,
+          const dealii::Function<dim>   *source = nullptr);
+
+    /** int alpha phi c dV [µm^3/h] (with 2 pi in axisymmetric mode). */
+    double
+    total_growth_rate(const dealii::DoFHandler<dim> &phase_dof,
+                      const Vector                  &phase,
+                      unsigned int                   component) const;
+
+    /** L2 error of c against @p exact (r-weighted, without 2 pi). */
+    double
+    l2_error(const dealii::Function<dim> &exact) const;
+
+    /** The ghosted nutrient field. */
+    const Vector &
+    concentration() const
+    {
+      return c;
+    }
+    const dealii::DoFHandler<dim> &
+    dof_handler() const
+    {
+      return dofs;
+    }
+
+  private:
+    double
+    weight(const dealii::Point<dim> &p) const
+    {
+      return axisymmetric ? p[0] : 1.0;
+    }
+
+    const dealii::parallel::distributed::Triangulation<dim> &tria;
+    const BiologyParameters                                  biology;
+    const NutrientParameters                                 parameters;
+    const bool                                               axisymmetric;
+    const std::set<dealii::types::boundary_id>               far_ids;
+    dealii::FE_Q<dim>                                        fe;
+    dealii::DoFHandler<dim>                                  dofs;
+    dealii::AffineConstraints<double>                        constraints;
+    dealii::TrilinosWrappers::SparseMatrix                   matrix;
+    Vector                                                   c, rhs;
+  };
+} // namespace livebridge

@@ -1,0 +1,19 @@
+// GoogleTest main for the phase-field tests: deal.II's p::d::Triangulation
+// needs MPI, so initialise it (one thread per rank) before the tests run.
+#include <deal.II/base/mpi.h>
+
+#include <gtest/gtest.h>
+
+int
+main(int argc, char **argv)
+{
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  ::testing::InitGoogleTest(&argc, argv);
+  // Only rank 0 reports.
+  if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) != 0)
+    {
+      auto &listeners = ::testing::UnitTest::GetInstance()->listeners();
+      delete listeners.Release(listeners.default_result_printer());
+    }
+  return RUN_ALL_TESTS();
+}

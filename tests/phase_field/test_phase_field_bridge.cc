@@ -1,0 +1,80 @@
+// Static capillary bridges: the phase-field equilibrium from a compressed
+// sphere matches the axisymmetric Young-Laplace bridge of the same
+// (sharp-interface) volume, gap and contact angle: R1 and r_contact within
+// 2 %, R2 of the right sign; volume conserved to 1e-10 and energy monotone.
+#include <deal.II/base/numbers.h>
+
+#include <livebridge/young_laplace.h>
+
+#include <gtest/gtest.h>
+
+#include "pf_test_tools.h"
+
+#include <cmath>
+
+namespace
+{
+  void
+  check_bridge(const double R0, const double C, const double theta_deg)
+  {
+    const std::string tag = std::to_string((int)R0) + "_" +
+                            std::to_string((int)(100 * C)) + "_" +
+                            std::to_string((int)theta_deg);
+    const auto out = pf_test::run_scene(
+      "static_bridge.prm",
+      {"Geometry/Aggregate radius=" + std::to_string(R0),
+       "Geometry/Compression ratio=" + std::to_string(C),
+       "Mechanics/Contact angle=" + std::to_string(theta_deg),
+       "Output/Interval=1e5"},
+      "bridge" + tag);
+    const auto &m = out.final_shape;
+    ASSERT_TRUE(m.R1 && m.r_contact_top && m.r_contact_bottom &&
+                m.enclosed_volume);
+    const double b = 2 * R0 * (1 - C);
+    const livebridge::YoungLaplaceBridge yl(b,
+                                            theta_deg * dealii::numbers::PI /
+                                              180);
+    const auto shape = yl.solve_for_volume(*m.enclosed_volume);
+    std::cout << "R0 " << R0 << " C " << C << " theta " << theta_deg
+              << ": phase field R1 " << *m.R1 << " r_c " << *m.r_contact_top
+              << "/" << *m.r_contact_bottom << " R2 "
+              << (m.R2 ? *m.R2 : 0.0) << " | Young-Laplace R1 " << shape.R1
+              << " r_c " << shape.contact_radius << " | V_enclosed "
+              << *m.enclosed_volume << " int phi " << out.final_volume
+              << " | steps " << out.result.steps << " wall "
+              << out.wall_seconds << " s" << std::endl;
+    EXPECT_NEAR(*m.R1 / shape.R1, 1.0, 0.02);
+    EXPECT_NEAR(*m.r_contact_top / shape.contact_radius, 1.0, 0.02);
+    EXPECT_NEAR(*m.r_contact_bottom / shape.contact_radius, 1.0, 0.02);
+    if (theta_deg < 85)
+      {
+        ASSERT_TRUE(m.R2);
+        EXPECT_LT(*m.R2, 0.0); // concave
+      }
+    if (theta_deg > 95)
+      {
+        ASSERT_TRUE(m.R2);
+        EXPECT_GT(*m.R2, 0.0); // convex
+      }
+    EXPECT_LT(std::abs(out.final_volume - out.initial_volume),
+              1e-10 * out.initial_volume);
+    EXPECT_LE(out.max_energy_increase, 1e-12);
+  }
+} // namespace
+
+TEST(PhaseFieldBridge, Theta90)
+{
+  check_bridge(100, 0.3, 90);
+}
+TEST(PhaseFieldBridge, Theta60)
+{
+  check_bridge(100, 0.3, 60);
+}
+TEST(PhaseFieldBridge, Theta120)
+{
+  check_bridge(100, 0.3, 120);
+}
+TEST(PhaseFieldBridge, Theta75Compressed)
+{
+  check_bridge(80, 0.4, 75);
+}
