@@ -55,6 +55,7 @@ namespace livebridge
     output.declare(prm);
     film.declare(prm);
     nutrient.declare(prm);
+    flow.declare(prm);
     phase_field.declare(prm);
     geometry.finalize(source_file);
   }

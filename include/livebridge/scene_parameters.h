@@ -3,6 +3,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <livebridge/biology.h>
+#include <livebridge/darcy.h>
 #include <livebridge/film.h>
 #include <livebridge/geometry.h>
 #include <livebridge/mechanics.h>
@@ -81,6 +82,7 @@ namespace livebridge
     OutputParameters    output;
     FilmParameters      film;
     NutrientParameters  nutrient;
+    DarcyParameters     flow;
     /** Phase-field level: Phase field, Mesh, Initial condition sections. */
     phase_field::PhaseFieldParameters phase_field;
 
