@@ -50,41 +50,9 @@ namespace livebridge
     const bool                                       axisymmetric,
     const std::set<types::boundary_id>              &far_boundary_ids,
     const unsigned int                               degree)
-      : tria(tria)
+      : ScalarField<dim>(tria, axisymmetric, far_boundary_ids, 0.0, degree)
       , K(permeability)
-      , axisymmetric(axisymmetric && dim == 2)
-      , far_ids(far_boundary_ids)
-      , fe(degree)
-      , dofs(tria)
   {
-  }
-
-  template <int dim>
-  void
-  DarcySolver<dim>::setup()
-  {
-    dofs.distribute_dofs(fe);
-    const IndexSet owned = dofs.locally_owned_dofs();
-    IndexSet       relevant;
-    DoFTools::extract_locally_relevant_dofs(dofs, relevant);
-    constraints.clear();
-    constraints.reinit(relevant);
-    DoFTools::make_hanging_node_constraints(dofs, constraints);
-    for (const auto id : far_ids)
-      VectorTools::interpolate_boundary_values(dofs,
-                                               id,
-                                               Functions::ZeroFunction<dim>(),
-                                               constraints);
-    constraints.close();
-    DynamicSparsityPattern dsp(relevant);
-    DoFTools::make_sparsity_pattern(dofs, dsp, constraints, false);
-    SparsityTools::distribute_sparsity_pattern(dsp,
-                                               owned,
-                                               tria.get_communicator(),
-                                               relevant);
-    matrix.reinit(owned, owned, dsp, tria.get_communicator());
-    rhs.reinit(owned, tria.get_communicator());
-    p.reinit(owned, relevant, tria.get_communicator());
   }
 
   template <int dim>
@@ -93,10 +61,10 @@ namespace livebridge
                           const Vector          &phase,
                           const Function<dim>   *growth)
   {
-    matrix = 0;
-    rhs    = 0;
-    const QGauss<dim>                    quadrature(fe.degree + 2);
-    FEValues<dim>                        fv(fe,
+    this->matrix = 0;
+    this->rhs    = 0;
+    const QGauss<dim>                    quadrature(this->fe.degree + 2);
+    FEValues<dim>                        fv(this->fe,
                      quadrature,
                      update_values | update_gradients |
                        update_quadrature_points | update_JxW_values);
@@ -104,19 +72,17 @@ namespace livebridge
                            quadrature,
                            update_values | update_gradients);
     const FEValuesExtractors::Scalar     phi_x(0), mu_x(1);
-    const unsigned int                   n = fe.n_dofs_per_cell();
+    const unsigned int                   n = this->fe.n_dofs_per_cell();
     FullMatrix<double>                   cell_matrix(n, n);
     dealii::Vector<double>               cell_rhs(n);
     std::vector<double>                  mu(quadrature.size());
     std::vector<Tensor<1, dim>>          grad_phi(quadrature.size());
     std::vector<types::global_dof_index> indices(n);
-    for (const auto &cell : dofs.active_cell_iterators())
+    for (const auto &cell : this->dofs.active_cell_iterators())
       if (cell->is_locally_owned())
         {
           fv.reinit(cell);
-          const typename DoFHandler<dim>::active_cell_iterator phase_cell(
-            &tria, cell->level(), cell->index(), &phase_dof);
-          fv_phase.reinit(phase_cell);
+          fv_phase.reinit(this->matching_cell(cell, phase_dof));
           fv_phase[mu_x].get_function_values(phase, mu);
           fv_phase[phi_x].get_function_gradients(phase, grad_phi);
           cell_matrix = 0;
@@ -124,7 +90,7 @@ namespace livebridge
           for (unsigned int q = 0; q < quadrature.size(); ++q)
             {
               const Point<dim>    &x        = fv.quadrature_point(q);
-              const double         w        = weight(x) * fv.JxW(q);
+              const double         w        = this->weight(x) * fv.JxW(q);
               const double         G        = growth ? growth->value(x) : 0.0;
               const Tensor<1, dim> korteweg = K * mu[q] * grad_phi[q];
               for (unsigned int i = 0; i < n; ++i)
@@ -137,24 +103,10 @@ namespace livebridge
                 }
             }
           cell->get_dof_indices(indices);
-          constraints.distribute_local_to_global(
-            cell_matrix, cell_rhs, indices, matrix, rhs);
+          this->constraints.distribute_local_to_global(
+            cell_matrix, cell_rhs, indices, this->matrix, this->rhs);
         }
-    matrix.compress(VectorOperation::add);
-    rhs.compress(VectorOperation::add);
-
-    TrilinosWrappers::PreconditionAMG                 amg;
-    TrilinosWrappers::PreconditionAMG::AdditionalData data;
-    data.elliptic = true;
-    amg.initialize(matrix, data);
-    Vector x(rhs);
-    x = 0;
-    SolverControl    control(1000, 1e-12 * rhs.l2_norm() + 1e-300);
-    SolverCG<Vector> cg(control);
-    cg.solve(matrix, x, rhs, amg);
-    constraints.distribute(x);
-    p = x;
-    return control.last_step();
+    return this->solve_assembled_system();
   }
 
   template <int dim>
@@ -166,18 +118,16 @@ namespace livebridge
     const Quadrature<dim>                                &quadrature,
     std::vector<Tensor<1, dim>>                          &u) const
   {
-    FEValues<dim> fv(fe, quadrature, update_gradients);
+    FEValues<dim> fv(this->fe, quadrature, update_gradients);
     FEValues<dim> fv_phase(phase_dof.get_fe(),
                            quadrature,
                            update_values | update_gradients);
-    const typename DoFHandler<dim>::active_cell_iterator cell(
-      &tria, phase_cell->level(), phase_cell->index(), &dofs);
-    fv.reinit(cell);
+    fv.reinit(this->matching_cell(phase_cell, this->dofs));
     fv_phase.reinit(phase_cell);
     std::vector<Tensor<1, dim>> grad_p(quadrature.size()),
       grad_phi(quadrature.size());
     std::vector<double> mu(quadrature.size());
-    fv.get_function_gradients(p, grad_p);
+    fv.get_function_gradients(this->field, grad_p);
     fv_phase[FEValuesExtractors::Scalar(0)].get_function_gradients(phase,
                                                                    grad_phi);
     fv_phase[FEValuesExtractors::Scalar(1)].get_function_values(phase, mu);
@@ -191,10 +141,8 @@ namespace livebridge
   DarcySolver<dim>::boundary_outflow(const DoFHandler<dim> &phase_dof,
                                      const Vector          &phase) const
   {
-    // u.n from the volume residual: the flux through a Dirichlet boundary
-    // is int div(u) + int u.grad(1) ... computed directly with face values.
-    const QGauss<dim - 1>       quadrature(fe.degree + 2);
-    FEFaceValues<dim>           fv(fe,
+    const QGauss<dim - 1>       quadrature(this->fe.degree + 2);
+    FEFaceValues<dim>           fv(this->fe,
                          quadrature,
                          update_gradients | update_normal_vectors |
                            update_quadrature_points | update_JxW_values);
@@ -205,53 +153,26 @@ namespace livebridge
       grad_phi(quadrature.size());
     std::vector<double> mu(quadrature.size());
     double              total = 0;
-    for (const auto &cell : dofs.active_cell_iterators())
+    for (const auto &cell : this->dofs.active_cell_iterators())
       if (cell->is_locally_owned())
         for (const unsigned int f : cell->face_indices())
           if (cell->face(f)->at_boundary() &&
-              far_ids.count(cell->face(f)->boundary_id()))
+              this->dirichlet_ids.count(cell->face(f)->boundary_id()))
             {
               fv.reinit(cell, f);
-              const typename DoFHandler<dim>::active_cell_iterator phase_cell(
-                &tria, cell->level(), cell->index(), &phase_dof);
-              fv_phase.reinit(phase_cell, f);
-              fv.get_function_gradients(p, grad_p);
+              fv_phase.reinit(this->matching_cell(cell, phase_dof), f);
+              fv.get_function_gradients(this->field, grad_p);
               fv_phase[FEValuesExtractors::Scalar(0)].get_function_gradients(
                 phase, grad_phi);
               fv_phase[FEValuesExtractors::Scalar(1)].get_function_values(phase,
                                                                           mu);
               for (unsigned int q = 0; q < quadrature.size(); ++q)
-                total += weight(fv.quadrature_point(q)) * fv.JxW(q) * -K *
+                total += this->weight(fv.quadrature_point(q)) * fv.JxW(q) * -K *
                          (grad_p[q] - mu[q] * grad_phi[q]) *
                          fv.normal_vector(q);
             }
-    total = Utilities::MPI::sum(total, tria.get_communicator());
-    return total * (axisymmetric ? 2.0 * numbers::PI : 1.0);
-  }
-
-  template <int dim>
-  double
-  DarcySolver<dim>::l2_error(const Function<dim> &exact) const
-  {
-    const QGauss<dim>   quadrature(fe.degree + 2);
-    FEValues<dim>       fv(fe,
-                     quadrature,
-                     update_values | update_quadrature_points |
-                       update_JxW_values);
-    std::vector<double> values(quadrature.size());
-    double              sum = 0;
-    for (const auto &cell : dofs.active_cell_iterators())
-      if (cell->is_locally_owned())
-        {
-          fv.reinit(cell);
-          fv.get_function_values(p, values);
-          for (unsigned int q = 0; q < quadrature.size(); ++q)
-            {
-              const double e = values[q] - exact.value(fv.quadrature_point(q));
-              sum += weight(fv.quadrature_point(q)) * fv.JxW(q) * e * e;
-            }
-        }
-    return std::sqrt(Utilities::MPI::sum(sum, tria.get_communicator()));
+    total = Utilities::MPI::sum(total, this->tria.get_communicator());
+    return total * this->revolution_factor();
   }
 
   template class DarcySolver<2>;

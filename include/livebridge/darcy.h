@@ -1,15 +1,9 @@
 #pragma once
 
-#include <deal.II/base/function.h>
 #include <deal.II/base/parameter_handler.h>
-#include <deal.II/distributed/tria.h>
-#include <deal.II/dofs/dof_handler.h>
-#include <deal.II/fe/fe_q.h>
-#include <deal.II/lac/affine_constraints.h>
-#include <deal.II/lac/trilinos_sparse_matrix.h>
-#include <deal.II/lac/trilinos_vector.h>
 
 #include <livebridge/mechanics.h>
+#include <livebridge/scalar_field.h>
 
 #include <set>
 
@@ -44,19 +38,16 @@ namespace livebridge
    * (r-weighted with @p axisymmetric), Q_p elements, CG + AMG.
    */
   template <int dim>
-  class DarcySolver
+  class DarcySolver : public ScalarField<dim>
   {
   public:
-    using Vector = dealii::TrilinosWrappers::MPI::Vector;
+    using Vector = typename ScalarField<dim>::Vector;
 
     DarcySolver(const dealii::parallel::distributed::Triangulation<dim> &tria,
                 double                                      permeability,
                 bool                                        axisymmetric,
                 const std::set<dealii::types::boundary_id> &far_boundary_ids,
                 unsigned int                                degree = 1);
-
-    void
-    setup();
 
     /**
      * Solve for p given phi (component 0) and mu (component 1) of the
@@ -69,7 +60,7 @@ namespace livebridge
           const Vector                  &phase,
           const dealii::Function<dim>   *growth);
 
-    /** Velocity u at the points of @p cell's quadrature (for coupling). */
+    /** Velocity u at the points of @p quadrature on @p phase_cell. */
     void
     velocity(
       const typename dealii::DoFHandler<dim>::active_cell_iterator &phase_cell,
@@ -78,36 +69,18 @@ namespace livebridge
       const dealii::Quadrature<dim>                                &quadrature,
       std::vector<dealii::Tensor<1, dim>>                          &u) const;
 
-    /** Net outflow int_boundary u.n [µm^3/h] (with 2 pi if axisymmetric). */
+    /** Net outflow int u.n over the far boundary [µm^3/h] (2 pi incl.). */
     double
     boundary_outflow(const dealii::DoFHandler<dim> &phase_dof,
                      const Vector                  &phase) const;
 
-    /** L2 error of p against @p exact (r-weighted, without 2 pi). */
-    double
-    l2_error(const dealii::Function<dim> &exact) const;
-
     const Vector &
     pressure() const
     {
-      return p;
+      return this->solution();
     }
 
   private:
-    double
-    weight(const dealii::Point<dim> &x) const
-    {
-      return axisymmetric ? x[0] : 1.0;
-    }
-
-    const dealii::parallel::distributed::Triangulation<dim> &tria;
-    const double                                             K;
-    const bool                                               axisymmetric;
-    const std::set<dealii::types::boundary_id>               far_ids;
-    dealii::FE_Q<dim>                                        fe;
-    dealii::DoFHandler<dim>                                  dofs;
-    dealii::AffineConstraints<double>                        constraints;
-    dealii::TrilinosWrappers::SparseMatrix                   matrix;
-    Vector                                                   p, rhs;
+    const double K;
   };
 } // namespace livebridge

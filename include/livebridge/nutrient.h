@@ -1,15 +1,9 @@
 #pragma once
 
-#include <deal.II/base/function.h>
 #include <deal.II/base/parameter_handler.h>
-#include <deal.II/distributed/tria.h>
-#include <deal.II/dofs/dof_handler.h>
-#include <deal.II/fe/fe_q.h>
-#include <deal.II/lac/affine_constraints.h>
-#include <deal.II/lac/trilinos_sparse_matrix.h>
-#include <deal.II/lac/trilinos_vector.h>
 
 #include <livebridge/biology.h>
+#include <livebridge/scalar_field.h>
 
 #include <set>
 
@@ -28,9 +22,9 @@ namespace livebridge
   /**
    * Quasi-static nutrient and the growth it allows (DESIGN.md §3):
    *   0 = div(D(phi) grad c) - phi c / lambda^2   in the domain,
-   *   D(phi) = beta / (beta phi + 1 - phi), the harmonic mixture (beta: Nutrient/Medium diffusivity
-   *            ratio; the stirred medium resupplies nutrient much faster
-   *            than diffusion through dense tissue, so c ~ 1 at the tissue
+   *   D(phi) = beta / (beta phi + 1 - phi), the harmonic mixture (beta:
+   * Nutrient/Medium diffusivity ratio; the stirred medium resupplies nutrient
+   * much faster than diffusion through dense tissue, so c ~ 1 at the tissue
    *            surface as the cylinder model assumes),
    *   c = 1                            on the far boundary,
    *   d_n c = 0                        on the plates (and the axis),
@@ -43,10 +37,10 @@ namespace livebridge
    * integrals include the 2 pi. Q_p elements, CG + AMG (Trilinos ML).
    */
   template <int dim>
-  class NutrientSolver
+  class NutrientSolver : public ScalarField<dim>
   {
   public:
-    using Vector = dealii::TrilinosWrappers::MPI::Vector;
+    using Vector = typename ScalarField<dim>::Vector;
 
     /**
      * @param far_boundary_ids boundaries where c = 1 (the medium)
@@ -59,15 +53,11 @@ namespace livebridge
       const std::set<dealii::types::boundary_id>              &far_boundary_ids,
       unsigned int                                             degree = 1);
 
-    /** Distribute DoFs (call after every mesh change). */
-    void
-    setup();
-
     /**
      * Solve for c given the tissue fraction: component @p component of the
      * ghosted FE field @p phase on @p phase_dof (same triangulation).
      * An optional source f is added to the right-hand side (verification:
-     * -Lap c + phi c / lambda^2 = f). Returns CG iterations.
+     * -div(D grad c) + phi c / lambda^2 = f). Returns CG iterations.
      */
     unsigned int
     solve(const dealii::DoFHandler<dim> &phase_dof,
@@ -81,38 +71,15 @@ namespace livebridge
                       const Vector                  &phase,
                       unsigned int                   component) const;
 
-    /** L2 error of c against @p exact (r-weighted, without 2 pi). */
-    double
-    l2_error(const dealii::Function<dim> &exact) const;
-
     /** The ghosted nutrient field. */
     const Vector &
     concentration() const
     {
-      return c;
-    }
-    const dealii::DoFHandler<dim> &
-    dof_handler() const
-    {
-      return dofs;
+      return this->solution();
     }
 
   private:
-    double
-    weight(const dealii::Point<dim> &p) const
-    {
-      return axisymmetric ? p[0] : 1.0;
-    }
-
-    const dealii::parallel::distributed::Triangulation<dim> &tria;
-    const BiologyParameters                                  biology;
-    const NutrientParameters                                 parameters;
-    const bool                                               axisymmetric;
-    const std::set<dealii::types::boundary_id>               far_ids;
-    dealii::FE_Q<dim>                                        fe;
-    dealii::DoFHandler<dim>                                  dofs;
-    dealii::AffineConstraints<double>                        constraints;
-    dealii::TrilinosWrappers::SparseMatrix                   matrix;
-    Vector                                                   c, rhs;
+    const BiologyParameters  biology;
+    const NutrientParameters parameters;
   };
 } // namespace livebridge
