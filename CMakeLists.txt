@@ -53,7 +53,8 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
   target_compile_options(livebridge PRIVATE -g0)
 endif()
 
-# Coarse meshes: gmsh .geo sources turned into ASCII .msh at build time.
+# Coarse meshes: gmsh .geo sources turned into ASCII .msh at build time
+# (-3: 3D geometries get volume cells; 2D ones are meshed up to surfaces).
 find_program(GMSH_PROGRAM gmsh)
 file(GLOB LIVEBRIDGE_GEO CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/meshes/*.geo)
 set(LIVEBRIDGE_MESHES)
@@ -62,7 +63,7 @@ foreach(_geo ${LIVEBRIDGE_GEO})
   set(_msh ${CMAKE_BINARY_DIR}/meshes/${_name}.msh)
   add_custom_command(OUTPUT ${_msh}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/meshes
-    COMMAND ${GMSH_PROGRAM} -2 -format msh41 -v 2 ${_geo} -o ${_msh}
+    COMMAND ${GMSH_PROGRAM} -3 -format msh41 -v 2 ${_geo} -o ${_msh}
     DEPENDS ${_geo}
     COMMENT "gmsh ${_name}.geo")
   list(APPEND LIVEBRIDGE_MESHES ${_msh})

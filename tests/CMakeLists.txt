@@ -31,6 +31,12 @@ file(GLOB LIVEBRIDGE_PF_TEST_SOURCES CONFIGURE_DEPENDS
 add_executable(livebridge_pf_tests ${LIVEBRIDGE_PF_TEST_SOURCES}
   ${CMAKE_CURRENT_SOURCE_DIR}/phase_field/gtest_mpi_main.cc)
 target_link_libraries(livebridge_pf_tests livebridge_core GTest::gtest)
+# meshes/*.geo are meshed at build time into ${CMAKE_BINARY_DIR}/meshes
+target_compile_definitions(livebridge_pf_tests PRIVATE
+  LIVEBRIDGE_MESH_DIR="${CMAKE_BINARY_DIR}/meshes")
+if(TARGET meshes)
+  add_dependencies(livebridge_pf_tests meshes)
+endif()
 deal_ii_setup_target(livebridge_pf_tests)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   target_compile_options(livebridge_pf_tests PRIVATE -g0)

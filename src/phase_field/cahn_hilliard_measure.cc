@@ -5,6 +5,7 @@
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/utilities.h>
 #include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q.h>
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/vector_tools.h>
 
@@ -12,6 +13,7 @@
 #include <livebridge/phase_field/cahn_hilliard.h>
 
 #include <cmath>
+#include <map>
 
 namespace livebridge
 {
@@ -319,9 +321,11 @@ namespace livebridge
                                        std::max(*m.r_contact_bottom, x[0]) :
                                        x[0];
             }
-          // neck: smallest outermost radius over z (plates included)
+          // neck: smallest outermost radius over z (plates included); 0 when
+          // the contour does not span the gap (pinched off, or a drop)
           const unsigned int    nz = 200;
           std::optional<double> neck;
+          bool                  gap_level = false;
           for (unsigned int k = 0; k <= nz; ++k)
             {
               const double z = -b / 2 + b * (k == 0 ? 1e-6 : k == nz ? 1 - 1e-6 :
@@ -329,7 +333,11 @@ namespace livebridge
               const auto r = radius_at(seg, z);
               if (r)
                 neck = neck ? std::min(*neck, *r) : *r;
+              else
+                gap_level = true;
             }
+          if (neck && gap_level)
+            neck = 0.0;
           m.R_neck = neck;
           if (settings.axisymmetric)
             {
@@ -359,50 +367,83 @@ namespace livebridge
         }
       else
         {
-          // 3D: radius of the disk of equal area, sqrt(int phi dA / pi), on
-          // the mid-plane (cells straddling z = 0, z-affine cells) and plates.
-          const QGauss<dim - 1> face_q(fe.degree + 2);
-          FEFaceValues<dim>     fe_face(fe,
+          // 3D: radius of the disk of equal area, sqrt(area{phi > 1/2}/pi),
+          // on every horizontal mesh plane (z = const faces, each counted
+          // once from the cell above it; plates included). The area is a
+          // midpoint rule on a 6 x 6 grid per face (the indicator is immune
+          // to the O(eps/R) shift of the bulk phases, unlike int phi). Only
+          // planes whose faces tile the whole cross-section (total face area
+          // that of the largest to 1e-3) count: R1 at z = 0 (needs an even
+          // number of coarse layers), r_contact on the plates, R_neck the
+          // smallest of all.
+          const QIterated<dim - 1> face_q(QMidpoint<1>(), 6);
+          // cubic mapping: faces on the curved wall follow the manifold, so
+          // every full plane has the area pi R^2 whatever its refinement
+          const MappingQ<dim>      mapping(3);
+          FEFaceValues<dim>        fe_face(mapping,
+                                    fe,
                                     face_q,
                                     update_values | update_JxW_values);
-          std::vector<double>   phi(face_q.size());
+          std::vector<double>      phi(face_q.size());
           const FEValuesExtractors::Scalar phi_x(0);
-          double                           a_mid = 0, a_top = 0, a_bot = 0;
+          // key: z in units of 1e-8 b -> (face area, area with phi > 1/2)
+          std::map<long long, std::array<double, 2>> planes;
           for (const auto &cell : dof_handler.active_cell_iterators())
             if (cell->is_locally_owned())
               for (const auto f : cell->face_indices())
                 {
                   const auto   face = cell->face(f);
-                  const double zc   = face->center()[dim - 1];
-                  const bool   mid_face =
-                    std::abs(zc) < 1e-9 * b && cell->center()[dim - 1] > 0;
-                  if (!mid_face && !face->at_boundary())
+                  const double zf   = face->vertex(0)[dim - 1];
+                  bool         flat = true;
+                  for (const auto v : face->vertex_indices())
+                    flat = flat && std::abs(face->vertex(v)[dim - 1] - zf) < 1e-9 * b;
+                  if (!flat)
                     continue;
-                  const auto id = face->at_boundary() ? face->boundary_id() :
-                                                        types::boundary_id(-1);
-                  if (!mid_face && id != boundary::top_plate &&
-                      id != boundary::bottom_plate)
+                  if (face->at_boundary() ?
+                        (face->boundary_id() != boundary::top_plate &&
+                         face->boundary_id() != boundary::bottom_plate) :
+                        !(cell->center()[dim - 1] > zf))
                     continue;
                   fe_face.reinit(cell, f);
                   fe_face[phi_x].get_function_values(solution, phi);
-                  double a = 0;
+                  auto &a = planes[std::llround(zf / b * 1e8)];
                   for (unsigned int q = 0; q < face_q.size(); ++q)
-                    a += (phi[q] - settings.c_alpha) /
-                         (settings.c_beta - settings.c_alpha) * fe_face.JxW(q);
-                  if (mid_face)
-                    a_mid += a;
-                  else if (id == boundary::top_plate)
-                    a_top += a;
-                  else
-                    a_bot += a;
+                    {
+                      a[0] += fe_face.JxW(q);
+                      if (phi[q] > level)
+                        a[1] += fe_face.JxW(q);
+                    }
                 }
-          a_mid = Utilities::MPI::sum(a_mid, mpi_communicator);
-          a_top = Utilities::MPI::sum(a_top, mpi_communicator);
-          a_bot = Utilities::MPI::sum(a_bot, mpi_communicator);
-          if (a_mid > 0)
-            m.R1 = std::sqrt(a_mid / numbers::PI);
-          m.r_contact_top    = std::sqrt(std::max(0.0, a_top) / numbers::PI);
-          m.r_contact_bottom = std::sqrt(std::max(0.0, a_bot) / numbers::PI);
+          std::vector<double> flat_planes;
+          for (const auto &[key, a] : planes)
+            flat_planes.insert(flat_planes.end(), {double(key), a[0], a[1]});
+          std::map<long long, std::array<double, 2>> all;
+          for (const auto &part :
+               Utilities::MPI::all_gather(mpi_communicator, flat_planes))
+            for (std::size_t k = 0; k + 2 < part.size(); k += 3)
+              {
+                auto &a = all[std::llround(part[k])];
+                a[0] += part[k + 1];
+                a[1] += part[k + 2];
+              }
+          double full = 0;
+          for (const auto &[key, a] : all)
+            full = std::max(full, a[0]);
+          const auto radius = [](const double area) {
+            return std::sqrt(std::max(0.0, area) / numbers::PI);
+          };
+          for (const auto &[key, a] : all)
+            if (a[0] > full * (1 - 1e-3))
+              {
+                const double r = radius(a[1]);
+                m.R_neck       = m.R_neck ? std::min(*m.R_neck, r) : r;
+                if (key == 0 && a[1] > 0)
+                  m.R1 = r;
+                if (key == std::llround(0.5e8))
+                  m.r_contact_top = r;
+                if (key == std::llround(-0.5e8))
+                  m.r_contact_bottom = r;
+              }
         }
       return m;
     }

@@ -226,7 +226,8 @@ namespace livebridge
     CahnHilliard<dim>::mark_cells()
     {
       // Interface band: max over the cell's support points of the scaled
-      // (phi-ca)(cb-phi); refine it to max_level, coarsen the rest.
+      // (phi-ca)(cb-phi), or phi - 1/2 changing sign over them; refine it to
+      // max_level, coarsen the rest.
       const double            ca = settings.c_alpha, cb = settings.c_beta;
       const double            scale = 1.0 / ((cb - ca) * (cb - ca));
       const Quadrature<dim>   support(fe.base_element(0).get_unit_support_points());
@@ -239,10 +240,18 @@ namespace livebridge
           {
             fe_values.reinit(cell);
             fe_values[phi_x].get_function_values(solution, phi);
-            double band = 0;
+            double band = 0, lo = phi[0], hi = phi[0];
             for (const double v : phi)
-              band = std::max(band, (v - ca) * (cb - v) * scale);
-            const bool         in_band = band > settings.refinement_threshold;
+              {
+                band = std::max(band, (v - ca) * (cb - v) * scale);
+                lo   = std::min(lo, v);
+                hi   = std::max(hi, v);
+              }
+            // A cell much wider than eps can have all its nodes in the bulk
+            // phases while phi = 1/2 crosses it: refine it too.
+            const double       half    = 0.5 * (ca + cb);
+            const bool         in_band = band > settings.refinement_threshold ||
+                                 (lo < half && hi > half);
             const unsigned int level   = cell->level();
             if (in_band && level < settings.max_level)
               {

@@ -3,13 +3,22 @@
  * mixed (phi, mu) system) and its linear solver.
  */
 #include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/timer.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/solver_gmres.h>
 #include <deal.II/lac/trilinos_solver.h>
 
 #include <livebridge/phase_field/cahn_hilliard.h>
 
+#include <Amesos.h>
+#include <Amesos_BaseSolver.h>
+#include <Epetra_LinearProblem.h>
+
+#include <boost/signals2.hpp>
+
 #include <cmath>
+#include <stdexcept>
 
 namespace livebridge
 {
@@ -109,6 +118,11 @@ namespace livebridge
       std::vector<types::global_dof_index> dofs(n);
       std::vector<double>         phi(nq), phi_old(nq), mu(nq);
       std::vector<Tensor<1, dim>> grad_phi(nq), grad_mu(nq);
+      std::vector<double>         sv(n), sc(n);
+      std::vector<Tensor<1, dim>> sgv(n), sgc(n);
+      std::vector<unsigned int>   component(n);
+      for (unsigned int k = 0; k < n; ++k)
+        component[k] = fe.system_to_component_index(k).first;
       std::vector<double>         fphi(face_quadrature.size()),
         fphi_old(face_quadrature.size());
 
@@ -134,30 +148,36 @@ namespace livebridge
                   e.implicit_derivative(phi[q]) -
                   e.explicit_derivative(phi_old[q]);
                 const double f2 = e.implicit_second(phi[q]);
+                // shape values and gradients at q, evaluated once
+                for (unsigned int k = 0; k < n; ++k)
+                  {
+                    sv[k]  = fe_values[phi_x].value(k, q);
+                    sgv[k] = fe_values[phi_x].gradient(k, q);
+                    sc[k]  = fe_values[mu_x].value(k, q);
+                    sgc[k] = fe_values[mu_x].gradient(k, q);
+                  }
                 for (unsigned int i = 0; i < n; ++i)
                   {
-                    const double         vi  = fe_values[phi_x].value(i, q);
-                    const Tensor<1, dim> gvi = fe_values[phi_x].gradient(i, q);
-                    const double         ci  = fe_values[mu_x].value(i, q);
-                    const Tensor<1, dim> gci = fe_values[mu_x].gradient(i, q);
+                    const double          vi  = sv[i];
+                    const Tensor<1, dim> &gvi = sgv[i];
+                    const double          ci  = sc[i];
+                    const Tensor<1, dim> &gci = sgc[i];
                     // residual (phi equation tested with vi, mu equation with ci)
                     cell_rhs(i) -=
                       ((rate - g_phi) * vi + M * grad_mu[q] * gvi +
                        (mu[q] - fprime - g_mu) * ci - kappa * grad_phi[q] * gci) *
                       w;
+                    // rows of phi test functions: (vj vi/dt + M gcj.gvi);
+                    // rows of mu test functions: (cj ci - f2 vj ci - kappa
+                    // gvj.gci); FE_Q x FE_Q is primitive, so one of the two
+                    // groups vanishes for every i
+                    const bool phi_row = component[i] == 0;
                     for (unsigned int j = 0; j < n; ++j)
-                      {
-                        const double vj = fe_values[phi_x].value(j, q);
-                        const Tensor<1, dim> gvj =
-                          fe_values[phi_x].gradient(j, q);
-                        const double         cj = fe_values[mu_x].value(j, q);
-                        const Tensor<1, dim> gcj =
-                          fe_values[mu_x].gradient(j, q);
-                        cell_matrix(i, j) +=
-                          (vj * vi / dt + M * gcj * gvi + cj * ci -
-                           f2 * vj * ci - kappa * gvj * gci) *
-                          w;
-                      }
+                      cell_matrix(i, j) +=
+                        (phi_row ? sv[j] * vi / dt + M * (sgc[j] * gvi) :
+                                   sc[j] * ci - f2 * sv[j] * ci -
+                                     kappa * (sgv[j] * gci)) *
+                        w;
                   }
               }
             if (settings.wetting || friction > 0)
@@ -199,21 +219,109 @@ namespace livebridge
       system_rhs.compress(VectorOperation::add);
     }
 
+    /**
+     * Amesos solver kept alive between solves: the symbolic factorisation
+     * (ordering) is done once per mesh, every Newton iteration only
+     * refactorises numerically. Any change of the triangulation (refinement,
+     * coarsening, repartitioning) invalidates it through the
+     * triangulation's any_change signal.
+     */
     template <int dim>
-    void
+    struct CahnHilliard<dim>::DirectSolverCache
+    {
+      Epetra_LinearProblem                problem;
+      std::unique_ptr<Amesos_BaseSolver>  solver;
+      const Epetra_CrsMatrix             *matrix = nullptr;
+      bool                                valid  = false;
+      /** Factors exist (of some earlier Jacobian on this mesh). */
+      bool                                factored = false;
+      /** The last GMRES solve was slow: refactorise at the next solve. */
+      bool                                refactor = false;
+      boost::signals2::scoped_connection  connection;
+
+      /** Apply the stored LU factors: dst = LU^{-1} src. */
+      void
+      vmult(Vector &dst, const Vector &src) const
+      {
+        auto &p = const_cast<Epetra_LinearProblem &>(problem);
+        p.SetLHS(&dst.trilinos_vector());
+        p.SetRHS(const_cast<Epetra_MultiVector *>(
+          static_cast<const Epetra_MultiVector *>(&src.trilinos_vector())));
+        if (solver->Solve() != 0)
+          throw std::runtime_error("Amesos solve failed");
+      }
+    };
+
+    template <int dim>
+    unsigned int
     CahnHilliard<dim>::solve_linear(Vector &update)
     {
-      SolverControl control(1, 0);
-      TrilinosWrappers::SolverDirect::AdditionalData data(
-        false, settings.linear_solver == "mumps" ? "Amesos_Mumps" : "Amesos_Klu");
-      TrilinosWrappers::SolverDirect solver(control, data);
-      solver.solve(system_matrix, update, system_rhs);
+      if (!direct_solver_cache)
+        {
+          direct_solver_cache = std::make_shared<DirectSolverCache>();
+          DirectSolverCache *cache = direct_solver_cache.get();
+          cache->connection = triangulation.signals.any_change.connect(
+            [cache]() { cache->valid = false; });
+        }
+      DirectSolverCache &cache = *direct_solver_cache;
+      const Epetra_CrsMatrix &A = system_matrix.trilinos_matrix();
+      if (!cache.valid || cache.matrix != &A)
+        {
+          cache.solver.reset();
+          cache.factored = false;
+          cache.problem.SetOperator(const_cast<Epetra_CrsMatrix *>(&A));
+          Amesos factory;
+          const char *name =
+            settings.linear_solver == "mumps" ? "Amesos_Mumps" : "Amesos_Klu";
+          cache.solver.reset(factory.Create(name, cache.problem));
+          if (!cache.solver)
+            throw std::runtime_error(std::string("Amesos solver ") + name +
+                                     " is not available");
+          if (cache.solver->SymbolicFactorization() != 0)
+            throw std::runtime_error("Amesos symbolic factorisation failed");
+          cache.matrix = &A;
+          cache.valid  = true;
+        }
+      unsigned int iterations = 0;
+      if (settings.reuse_factorisation && cache.factored && !cache.refactor)
+        {
+          // GMRES on the current Jacobian, preconditioned by the factors of
+          // an earlier one (same mesh, nearby state and dt)
+          const unsigned int max_iterations = 30;
+          ReductionControl   control(max_iterations, 1e-300, 1e-10);
+          SolverGMRES<Vector> gmres(
+            control, SolverGMRES<Vector>::AdditionalData(max_iterations + 2));
+          try
+            {
+              update = 0;
+              gmres.solve(system_matrix, update, system_rhs, cache);
+              iterations = control.last_step();
+              cache.refactor = iterations > 8;
+              constraints.distribute(update);
+              return std::max(1u, iterations);
+            }
+          catch (const SolverControl::NoConvergence &)
+            {
+              iterations = control.last_step();
+            }
+        }
+      if (cache.solver->NumericFactorization() != 0)
+        {
+          cache.valid    = false;
+          cache.factored = false;
+          throw std::runtime_error("Amesos numeric factorisation failed");
+        }
+      cache.factored = true;
+      cache.refactor = false;
+      update         = 0;
+      cache.vmult(update, system_rhs);
       constraints.distribute(update);
+      return iterations + 1;
     }
 
     template <int dim>
     StepInfo
-    CahnHilliard<dim>::step(const double dt)
+    CahnHilliard<dim>::step(const double dt, const double dt_old)
     {
       older_solution = old_solution;
       old_solution   = solution;
@@ -221,6 +329,16 @@ namespace livebridge
       Vector       u(locally_owned, mpi_communicator), du(locally_owned,
                                                      mpi_communicator);
       u = solution;
+      if (dt_old > 0 && has_older)
+        {
+          // predictor: u = phi^n + dt/dt_old (phi^n - phi^{n-1})
+          Vector older_owned(locally_owned, mpi_communicator);
+          older_owned = older_solution;
+          du          = old_solution;
+          du.add(-1.0, older_owned);
+          u.add(dt / dt_old, du);
+          solution = u;
+        }
       const double scale = settings.c_beta - settings.c_alpha;
       const FEValuesExtractors::Scalar phi_x(0);
       const ComponentMask              phi_mask = fe.component_mask(phi_x);
@@ -241,18 +359,22 @@ namespace livebridge
       (void)phi_mask;
       for (unsigned int it = 0; it < settings.max_newton; ++it)
         {
+          Timer timer;
           assemble_newton_system(dt);
+          info.assembly_seconds += timer.wall_time();
           info.residual = system_rhs.l2_norm();
           du            = 0;
+          timer.restart();
           try
             {
-              solve_linear(du);
+              info.linear_iterations += solve_linear(du);
             }
           catch (const std::exception &)
             {
+              info.solve_seconds += timer.wall_time();
               break;
             }
-          ++info.linear_iterations;
+          info.solve_seconds += timer.wall_time();
           u.add(1.0, du);
           solution = u;
           ++info.newton_iterations;

@@ -67,6 +67,16 @@ namespace livebridge
         "gathers the matrix on rank 0; fastest for 2D) or 'mumps' (Amesos "
         "MUMPS, distributed factorisation; for 3D and many ranks).",
         Patterns::Selection("direct|mumps"));
+      prm.add_parameter(
+        "Reuse factorisation",
+        reuse_factorisation,
+        "[-] true: keep the LU factors of an earlier Newton Jacobian (same "
+        "mesh) and solve each Newton system by GMRES preconditioned with "
+        "them (relative reduction 1e-10, at most 30 iterations); the matrix "
+        "is refactorised when GMRES needs more than 8 iterations or fails. "
+        "false: factorise every Newton matrix. Same results to the Newton "
+        "tolerance; true is several times faster when the steps are small.",
+        Patterns::Bool());
 
       prm.enter_subsection("Time stepping");
       prm.add_parameter(

@@ -39,6 +39,7 @@ namespace livebridge
       s.degree                  = pf.degree;
       s.convex_splitting        = pf.scheme == "convex splitting";
       s.linear_solver           = pf.linear_solver;
+      s.reuse_factorisation     = pf.reuse_factorisation;
       s.newton_tolerance        = pf.newton_tolerance;
       s.max_newton              = pf.max_newton;
       if (pf.free_energy == "tissue")
@@ -243,13 +244,17 @@ namespace livebridge
         };
         record();
         double next_output = every;
+        double assembly_seconds = 0, solve_seconds = 0;
         bool   stop        = false;
         while (!stop && t < t_end * (1 - 1e-12))
           {
             const double dt_try =
               std::min({dt, pf.max_dt, next_output - t, t_end - t});
-            const StepInfo info = ch.step(dt_try);
+            const StepInfo info =
+              ch.step(dt_try, out.result.steps > 0 ? dt_old : 0.0);
             out.newton_iterations += info.newton_iterations;
+            assembly_seconds += info.assembly_seconds;
+            solve_seconds += info.solve_seconds;
             out.linear_solves += info.linear_iterations;
             if (!info.converged)
               {
@@ -341,6 +346,13 @@ namespace livebridge
             s.add("linear_iterations_per_step",
                   out.result.steps > 0 ?
                     double(out.linear_solves) / out.result.steps : 0.0);
+            s.add("assembly_s", assembly_seconds);
+            s.add("linear_solve_s", solve_seconds);
+            s.add("linear_solve_s_per_newton_iteration",
+                  out.newton_iterations > 0 ?
+                    solve_seconds / out.newton_iterations : 0.0);
+            s.add("reuse_factorisation", settings.reuse_factorisation);
+            s.add("linear_solver", settings.linear_solver);
             s.add("n_dofs", (long long)out.n_dofs);
             s.add("n_cells", (long long)out.n_cells);
             s.add("max_level", (long long)out.max_level);

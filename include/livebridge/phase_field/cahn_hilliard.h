@@ -12,6 +12,7 @@
 
 #include <array>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -58,6 +59,9 @@ namespace livebridge
        *  movement) backward Euler, energy checked by the driver. */
       bool         convex_splitting = false;
       std::string  linear_solver = "direct";
+      /** Keep the LU factors of an earlier Jacobian and solve by GMRES
+       *  preconditioned with them; refactorise when GMRES slows down. */
+      bool         reuse_factorisation = true;
       double       newton_tolerance = 1e-9;
       unsigned int max_newton       = 12;
     };
@@ -69,6 +73,8 @@ namespace livebridge
       unsigned int newton_iterations = 0;
       unsigned int linear_iterations = 0;
       double       residual          = 0;
+      /** Wall time [s] spent in assembly and in the linear solves. */
+      double       assembly_seconds = 0, solve_seconds = 0;
     };
 
     /** Shape measures of the phi = 1/2 surface (DESIGN.md §5), all ranks. */
@@ -120,9 +126,11 @@ namespace livebridge
        * One convex-splitting step of size dt from the current state
        * (phi^n, mu^n). On success the new state is current and the old one
        * kept for error estimates; on failure the state is unchanged.
+       * dt_old > 0 (the previous accepted step): Newton starts from the
+       * linear extrapolation of (phi, mu) instead of the old state.
        */
       StepInfo
-      step(double dt);
+      step(double dt, double dt_old = 0);
 
       /** Replace the new state by the old one (reject the last step). */
       void
@@ -203,7 +211,8 @@ namespace livebridge
       setup_dofs();
       void
       assemble_newton_system(double dt);
-      void
+      /** Returns the number of linear iterations (1 for a direct solve). */
+      unsigned int
       solve_linear(Vector &update);
       /** Mark cells for refinement (interface band) and coarsening. */
       bool
@@ -229,6 +238,10 @@ namespace livebridge
       /** Ghosted: current (n+1 after a step), old (n), older (n-1). */
       Vector solution, old_solution, older_solution;
       bool   has_older = false;
+      /** Direct solver kept between Newton iterations and steps: symbolic
+       *  factorisation once per mesh (cahn_hilliard_step.cc). */
+      struct DirectSolverCache;
+      std::shared_ptr<DirectSolverCache> direct_solver_cache;
     };
   } // namespace phase_field
 } // namespace livebridge

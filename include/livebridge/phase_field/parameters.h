@@ -36,6 +36,8 @@ namespace livebridge
       unsigned int degree = 1;
       /** "direct" (Amesos KLU) or "mumps" (Amesos MUMPS, distributed). */
       std::string linear_solver = "direct";
+      /** GMRES preconditioned by the LU factors of an earlier Jacobian. */
+      bool reuse_factorisation = true;
 
       // --- Mechanics (contact-line friction) ---
       /** Contact-line mobility Gamma_w [1/(h mN/m)]; 0: static wetting. */

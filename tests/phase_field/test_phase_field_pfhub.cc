@@ -1,0 +1,46 @@
+// PFHub benchmark 1b scene (spinodal decomposition) on a coarse mesh: the
+// linear-solver options give the same trajectory, and the basic invariants
+// of the scheme hold (docs/verification.md, PFHub section).
+#include <gtest/gtest.h>
+
+#include "pf_test_tools.h"
+
+#include <cmath>
+
+namespace
+{
+  livebridge::phase_field::Outcome
+  run_pfhub(const std::string &reuse, const std::string &tag)
+  {
+    return pf_test::run_scene("pfhub_bm1b.prm",
+                              {"Mesh/Min level=4",
+                               "Mesh/Max level=4",
+                               "Time/End time=20",
+                               "Output/Interval=10",
+                               "Phase field/Reuse factorisation=" + reuse},
+                              tag);
+  }
+} // namespace
+
+TEST(PhaseFieldPFHub, ReusedFactorsGiveTheSameTrajectory)
+{
+  const auto a = run_pfhub("true", "pfhub_reuse");
+  const auto b = run_pfhub("false", "pfhub_direct");
+  ASSERT_NEAR(a.final_time, 20.0, 1e-9);
+  ASSERT_NEAR(b.final_time, 20.0, 1e-9);
+  // the benchmark's initial energy (about 319 on resolved meshes)
+  EXPECT_NEAR(a.initial_energy, 319.1, 1.0);
+  // spinodal decomposition has started and F fell at every step
+  EXPECT_LT(a.final_energy, a.initial_energy - 1.0);
+  EXPECT_LT(a.max_energy_increase, 0.0);
+  // int c is conserved by every linear solve
+  EXPECT_LT(std::abs(a.final_volume - a.initial_volume) / a.initial_volume,
+            1e-12);
+  // GMRES with the reused factors did run (more linear iterations than
+  // Newton iterations); without reuse every Newton iteration is one solve
+  EXPECT_GT(a.linear_solves, a.newton_iterations);
+  EXPECT_EQ(b.linear_solves, b.newton_iterations);
+  // same trajectory to well below the time-stepping error
+  EXPECT_EQ(a.result.steps, b.result.steps);
+  EXPECT_NEAR(a.final_energy, b.final_energy, 1e-6 * a.final_energy);
+}
