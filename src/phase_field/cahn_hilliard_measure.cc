@@ -25,12 +25,12 @@ namespace livebridge
     double
     CahnHilliard<dim>::volume() const
     {
-      const QGauss<dim> quadrature(fe.degree + 1);
-      FEValues<dim>     fe_values(fe,
+      const QGauss<dim>                quadrature(fe.degree + 1);
+      FEValues<dim>                    fe_values(fe,
                               quadrature,
                               update_values | update_quadrature_points |
                                 update_JxW_values);
-      std::vector<double> phi(quadrature.size());
+      std::vector<double>              phi(quadrature.size());
       const FEValuesExtractors::Scalar phi_x(0);
       double                           V = 0;
       for (const auto &cell : dof_handler.active_cell_iterators())
@@ -49,13 +49,13 @@ namespace livebridge
     double
     CahnHilliard<dim>::energy() const
     {
-      const QGauss<dim>     quadrature(fe.degree + 2);
-      const QGauss<dim - 1> face_quadrature(fe.degree + 2);
-      FEValues<dim>         fe_values(fe,
+      const QGauss<dim>                quadrature(fe.degree + 2);
+      const QGauss<dim - 1>            face_quadrature(fe.degree + 2);
+      FEValues<dim>                    fe_values(fe,
                               quadrature,
                               update_values | update_gradients |
                                 update_quadrature_points | update_JxW_values);
-      FEFaceValues<dim>     fe_face(fe,
+      FEFaceValues<dim>                fe_face(fe,
                                 face_quadrature,
                                 update_values | update_quadrature_points |
                                   update_JxW_values);
@@ -90,8 +90,7 @@ namespace livebridge
                       {
                         const double s = (fphi[q] - ca) / (cb - ca);
                         F += -settings.sigma * settings.cos_theta * s * s *
-                             (3 - 2 * s) *
-                             weight(fe_face.quadrature_point(q)) *
+                             (3 - 2 * s) * weight(fe_face.quadrature_point(q)) *
                              fe_face.JxW(q);
                       }
                   }
@@ -104,11 +103,12 @@ namespace livebridge
       /** Apply op(k, global index) to every owned DoF of phi. */
       template <int dim, typename Op>
       void
-      for_owned_phi_dofs(const DoFHandler<dim> &dof, const IndexSet &owned,
-                         Op op)
+      for_owned_phi_dofs(const DoFHandler<dim> &dof,
+                         const IndexSet        &owned,
+                         Op                     op)
       {
-        std::vector<bool> seen(owned.n_elements(), false);
-        const auto       &fe = dof.get_fe();
+        std::vector<bool>                    seen(owned.n_elements(), false);
+        const auto                          &fe = dof.get_fe();
         std::vector<types::global_dof_index> idx(fe.n_dofs_per_cell());
         for (const auto &cell : dof.active_cell_iterators())
           if (cell->is_locally_owned())
@@ -143,14 +143,15 @@ namespace livebridge
     template <int dim>
     double
     CahnHilliard<dim>::max_deviation_from_extrapolation(
-      const double dt, const double dt_old) const
+      const double dt,
+      const double dt_old) const
     {
       double m = 0;
       for_owned_phi_dofs(dof_handler, locally_owned, [&](const auto i) {
         const double pred =
           old_solution[i] +
-          (has_older ? dt / dt_old * (old_solution[i] - older_solution[i]) :
-                       0.0);
+          (has_older ? dt / dt_old * (old_solution[i] - older_solution[i])
+                     : 0.0);
         m = std::max(m, std::abs(solution[i] - pred));
       });
       return Utilities::MPI::max(m, mpi_communicator);
@@ -161,8 +162,8 @@ namespace livebridge
     CahnHilliard<dim>::l2_error(const Function<dim> &exact,
                                 const unsigned int   component) const
     {
-      const QGauss<dim> quadrature(fe.degree + 2);
-      FEValues<dim>     fe_values(fe,
+      const QGauss<dim>                quadrature(fe.degree + 2);
+      FEValues<dim>                    fe_values(fe,
                               quadrature,
                               update_values | update_quadrature_points |
                                 update_JxW_values);
@@ -195,11 +196,12 @@ namespace livebridge
       };
 
       Contour2D
-      extract_contour(const DoFHandler<2> &dof, const TrilinosWrappers::MPI::Vector &u,
-                      const double level)
+      extract_contour(const DoFHandler<2>                 &dof,
+                      const TrilinosWrappers::MPI::Vector &u,
+                      const double                         level)
       {
-        Contour2D          c;
-        const unsigned int p = dof.get_fe().degree;
+        Contour2D             c;
+        const unsigned int    p = dof.get_fe().degree;
         std::vector<Point<2>> unit;
         for (unsigned int j = 0; j <= p; ++j)
           for (unsigned int i = 0; i <= p; ++i)
@@ -225,8 +227,9 @@ namespace livebridge
                     std::vector<std::array<double, 2>> cross;
                     for (unsigned int e = 0; e < 4; ++e)
                       {
-                        const unsigned int a = corner[e], b = corner[(e + 1) % 4];
-                        const double       fa = v[a] - level, fb = v[b] - level;
+                        const unsigned int a = corner[e],
+                                           b = corner[(e + 1) % 4];
+                        const double fa = v[a] - level, fb = v[b] - level;
                         if ((fa < 0) != (fb < 0))
                           {
                             const double    t  = fa / (fa - fb);
@@ -239,8 +242,10 @@ namespace livebridge
                     for (const auto &x : cross)
                       c.points.push_back(x);
                     for (unsigned int k = 0; k + 1 < cross.size(); k += 2)
-                      c.segments.push_back(
-                        {cross[k][0], cross[k][1], cross[k + 1][0], cross[k + 1][1]});
+                      c.segments.push_back({cross[k][0],
+                                            cross[k][1],
+                                            cross[k + 1][0],
+                                            cross[k + 1][1]});
                   }
             }
         return c;
@@ -291,13 +296,14 @@ namespace livebridge
       const double  b     = settings.plate_gap;
       if constexpr (dim == 2)
         {
-          const Contour2D c = extract_contour(dof_handler, solution, level);
+          const Contour2D     c = extract_contour(dof_handler, solution, level);
           std::vector<double> pts, seg;
           for (const auto &part :
                Utilities::MPI::all_gather(mpi_communicator, flatten(c.points)))
             pts.insert(pts.end(), part.begin(), part.end());
           for (const auto &part :
-               Utilities::MPI::all_gather(mpi_communicator, flatten(c.segments)))
+               Utilities::MPI::all_gather(mpi_communicator,
+                                          flatten(c.segments)))
             seg.insert(seg.end(), part.begin(), part.end());
           for (std::size_t k = 0; k + 1 < pts.size(); k += 2)
             m.contour.push_back({pts[k], pts[k + 1]});
@@ -309,7 +315,7 @@ namespace livebridge
               for (auto &x : m.contour)
                 x[0] = std::abs(x[0]);
             }
-          m.R1 = radius_at(seg, 0.0);
+          m.R1             = radius_at(seg, 0.0);
           const double tol = 1e-9 * b;
           for (const auto &x : m.contour)
             {
@@ -317,9 +323,9 @@ namespace livebridge
                 m.r_contact_top =
                   m.r_contact_top ? std::max(*m.r_contact_top, x[0]) : x[0];
               if (x[1] <= -b / 2 + tol)
-                m.r_contact_bottom = m.r_contact_bottom ?
-                                       std::max(*m.r_contact_bottom, x[0]) :
-                                       x[0];
+                m.r_contact_bottom = m.r_contact_bottom
+                                       ? std::max(*m.r_contact_bottom, x[0])
+                                       : x[0];
             }
           // neck: smallest outermost radius over z (plates included); 0 when
           // the contour does not span the gap (pinched off, or a drop)
@@ -328,9 +334,10 @@ namespace livebridge
           bool                  gap_level = false;
           for (unsigned int k = 0; k <= nz; ++k)
             {
-              const double z = -b / 2 + b * (k == 0 ? 1e-6 : k == nz ? 1 - 1e-6 :
-                                                                        double(k) / nz);
-              const auto r = radius_at(seg, z);
+              const double z = -b / 2 + b * (k == 0    ? 1e-6
+                                             : k == nz ? 1 - 1e-6
+                                                       : double(k) / nz);
+              const auto   r = radius_at(seg, z);
               if (r)
                 neck = neck ? std::min(*neck, *r) : *r;
               else
@@ -346,8 +353,9 @@ namespace livebridge
               double             V   = 0;
               for (unsigned int k = 0; k <= nz2; ++k)
                 {
-                  const double z =
-                    -b / 2 + b * (k == 0 ? 1e-9 : k == nz2 ? 1 - 1e-9 : double(k) / nz2);
+                  const double z = -b / 2 + b * (k == 0     ? 1e-9
+                                                 : k == nz2 ? 1 - 1e-9
+                                                            : double(k) / nz2);
                   const auto   r = radius_at(seg, z);
                   const double w = (k == 0 || k == nz2) ? 0.5 : 1.0;
                   if (r)
@@ -379,12 +387,12 @@ namespace livebridge
           const QIterated<dim - 1> face_q(QMidpoint<1>(), 6);
           // cubic mapping: faces on the curved wall follow the manifold, so
           // every full plane has the area pi R^2 whatever its refinement
-          const MappingQ<dim>      mapping(3);
-          FEFaceValues<dim>        fe_face(mapping,
+          const MappingQ<dim>              mapping(3);
+          FEFaceValues<dim>                fe_face(mapping,
                                     fe,
                                     face_q,
                                     update_values | update_JxW_values);
-          std::vector<double>      phi(face_q.size());
+          std::vector<double>              phi(face_q.size());
           const FEValuesExtractors::Scalar phi_x(0);
           // key: z in units of 1e-8 b -> (face area, area with phi > 1/2)
           std::map<long long, std::array<double, 2>> planes;
@@ -396,13 +404,14 @@ namespace livebridge
                   const double zf   = face->vertex(0)[dim - 1];
                   bool         flat = true;
                   for (const auto v : face->vertex_indices())
-                    flat = flat && std::abs(face->vertex(v)[dim - 1] - zf) < 1e-9 * b;
+                    flat = flat &&
+                           std::abs(face->vertex(v)[dim - 1] - zf) < 1e-9 * b;
                   if (!flat)
                     continue;
-                  if (face->at_boundary() ?
-                        (face->boundary_id() != boundary::top_plate &&
-                         face->boundary_id() != boundary::bottom_plate) :
-                        !(cell->center()[dim - 1] > zf))
+                  if (face->at_boundary()
+                        ? (face->boundary_id() != boundary::top_plate &&
+                           face->boundary_id() != boundary::bottom_plate)
+                        : !(cell->center()[dim - 1] > zf))
                     continue;
                   fe_face.reinit(cell, f);
                   fe_face[phi_x].get_function_values(solution, phi);
@@ -464,7 +473,8 @@ namespace livebridge
       for (const auto &cell : triangulation.active_cell_iterators())
         if (cell->is_locally_owned())
           {
-            rank(cell->active_cell_index()) = triangulation.locally_owned_subdomain();
+            rank(cell->active_cell_index()) =
+              triangulation.locally_owned_subdomain();
             level(cell->active_cell_index()) = cell->level();
           }
       data_out.add_data_vector(rank, "rank");

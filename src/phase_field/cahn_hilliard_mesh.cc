@@ -30,15 +30,17 @@ namespace livebridge
     template <int dim>
     CahnHilliard<dim>::CahnHilliard(const MPI_Comm              comm,
                                     const CahnHilliardSettings &s)
-      : mpi_communicator(comm)
-      , settings(s)
-      // Only the 2:1 balance that p4est enforces globally: the other
-      // smoothing flags act on each rank's part and make the mesh depend
-      // on the partition (np = 2 must equal np = 1).
-      , triangulation(comm, Triangulation<dim>::limit_level_difference_at_vertices)
-      , fe(FE_Q<dim>(s.degree), 2)
-      , dof_handler(triangulation)
-    {}
+        : mpi_communicator(comm)
+        , settings(s)
+        // Only the 2:1 balance that p4est enforces globally: the other
+        // smoothing flags act on each rank's part and make the mesh depend
+        // on the partition (np = 2 must equal np = 1).
+        , triangulation(comm,
+                        Triangulation<dim>::limit_level_difference_at_vertices)
+        , fe(FE_Q<dim>(s.degree), 2)
+        , dof_handler(triangulation)
+    {
+    }
 
     namespace
     {
@@ -52,8 +54,8 @@ namespace livebridge
               switch (face->boundary_id())
                 {
                   case 0:
-                    face->set_boundary_id(axisymmetric ? boundary::axis :
-                                                         boundary::outer_wall);
+                    face->set_boundary_id(axisymmetric ? boundary::axis
+                                                       : boundary::outer_wall);
                     break;
                   case 1:
                     face->set_boundary_id(boundary::outer_wall);
@@ -73,7 +75,7 @@ namespace livebridge
       make_slab(parallel::distributed::Triangulation<2> &tria,
                 const CahnHilliardSettings              &s)
       {
-        const double       b  = s.plate_gap, R = s.domain_radius;
+        const double       b = s.plate_gap, R = s.domain_radius;
         const unsigned int nz = s.coarse_cells_across_gap;
         const double       x0 = s.axisymmetric ? 0.0 : -R;
         const unsigned int nr =
@@ -183,9 +185,10 @@ namespace livebridge
       {
       public:
         PhiOnly(const Function<dim> &phi0)
-          : Function<dim>(2)
-          , phi0(phi0)
-        {}
+            : Function<dim>(2)
+            , phi0(phi0)
+        {
+        }
         double
         value(const Point<dim> &p, const unsigned int c) const override
         {
@@ -228,13 +231,14 @@ namespace livebridge
       // Interface band: max over the cell's support points of the scaled
       // (phi-ca)(cb-phi), or phi - 1/2 changing sign over them; refine it to
       // max_level, coarsen the rest.
-      const double            ca = settings.c_alpha, cb = settings.c_beta;
-      const double            scale = 1.0 / ((cb - ca) * (cb - ca));
-      const Quadrature<dim>   support(fe.base_element(0).get_unit_support_points());
-      FEValues<dim>           fe_values(fe, support, update_values);
-      std::vector<double>     phi(support.size());
+      const double          ca = settings.c_alpha, cb = settings.c_beta;
+      const double          scale = 1.0 / ((cb - ca) * (cb - ca));
+      const Quadrature<dim> support(
+        fe.base_element(0).get_unit_support_points());
+      FEValues<dim>                    fe_values(fe, support, update_values);
+      std::vector<double>              phi(support.size());
       const FEValuesExtractors::Scalar phi_x(0);
-      bool                    changed = false;
+      bool                             changed = false;
       for (const auto &cell : dof_handler.active_cell_iterators())
         if (cell->is_locally_owned())
           {
@@ -249,10 +253,10 @@ namespace livebridge
               }
             // A cell much wider than eps can have all its nodes in the bulk
             // phases while phi = 1/2 crosses it: refine it too.
-            const double       half    = 0.5 * (ca + cb);
-            const bool         in_band = band > settings.refinement_threshold ||
-                                 (lo < half && hi > half);
-            const unsigned int level   = cell->level();
+            const double half = 0.5 * (ca + cb);
+            const bool   in_band =
+              band > settings.refinement_threshold || (lo < half && hi > half);
+            const unsigned int level = cell->level();
             if (in_band && level < settings.max_level)
               {
                 cell->set_refine_flag();

@@ -39,15 +39,16 @@ namespace livebridge
     struct SplitEnergy
     {
       explicit SplitEnergy(const CahnHilliardSettings &s)
-        : split(s.convex_splitting)
-        , A(s.A)
-        , m(0.5 * (s.c_alpha + s.c_beta))
-        , d(0.5 * (s.c_beta - s.c_alpha))
-        , wet(s.wetting ? s.sigma * s.cos_theta : 0.0)
-        , S(s.wetting && s.convex_splitting ?
-              3.0 * std::abs(s.sigma * s.cos_theta) / (d * d) :
-              0.0)
-      {}
+          : split(s.convex_splitting)
+          , A(s.A)
+          , m(0.5 * (s.c_alpha + s.c_beta))
+          , d(0.5 * (s.c_beta - s.c_alpha))
+          , wet(s.wetting ? s.sigma * s.cos_theta : 0.0)
+          , S(s.wetting && s.convex_splitting
+                ? 3.0 * std::abs(s.sigma * s.cos_theta) / (d * d)
+                : 0.0)
+      {
+      }
       // bulk
       double
       implicit_derivative(const double phi) const
@@ -96,34 +97,34 @@ namespace livebridge
       system_rhs    = 0;
       const SplitEnergy e(settings);
       const double      M = settings.mobility, kappa = settings.kappa;
-      const double      friction = settings.contact_line_mobility > 0 ?
-                                     1.0 / (settings.contact_line_mobility * dt) :
-                                     0.0;
+      const double      friction = settings.contact_line_mobility > 0
+                                     ? 1.0 / (settings.contact_line_mobility * dt)
+                                     : 0.0;
 
-      const QGauss<dim>     quadrature(fe.degree + 2);
-      const QGauss<dim - 1> face_quadrature(fe.degree + 2);
-      FEValues<dim>         fe_values(fe,
+      const QGauss<dim>                    quadrature(fe.degree + 2);
+      const QGauss<dim - 1>                face_quadrature(fe.degree + 2);
+      FEValues<dim>                        fe_values(fe,
                               quadrature,
                               update_values | update_gradients |
                                 update_quadrature_points | update_JxW_values);
-      FEFaceValues<dim>     fe_face(fe,
+      FEFaceValues<dim>                    fe_face(fe,
                                 face_quadrature,
                                 update_values | update_quadrature_points |
                                   update_JxW_values);
-      const FEValuesExtractors::Scalar phi_x(0), mu_x(1);
-      const unsigned int               n  = fe.n_dofs_per_cell();
-      const unsigned int               nq = quadrature.size();
-      FullMatrix<double>               cell_matrix(n, n);
-      dealii::Vector<double>           cell_rhs(n);
+      const FEValuesExtractors::Scalar     phi_x(0), mu_x(1);
+      const unsigned int                   n  = fe.n_dofs_per_cell();
+      const unsigned int                   nq = quadrature.size();
+      FullMatrix<double>                   cell_matrix(n, n);
+      dealii::Vector<double>               cell_rhs(n);
       std::vector<types::global_dof_index> dofs(n);
-      std::vector<double>         phi(nq), phi_old(nq), mu(nq);
-      std::vector<Tensor<1, dim>> grad_phi(nq), grad_mu(nq);
-      std::vector<double>         sv(n), sc(n);
-      std::vector<Tensor<1, dim>> sgv(n), sgc(n);
-      std::vector<unsigned int>   component(n);
+      std::vector<double>                  phi(nq), phi_old(nq), mu(nq);
+      std::vector<Tensor<1, dim>>          grad_phi(nq), grad_mu(nq);
+      std::vector<double>                  sv(n), sc(n);
+      std::vector<Tensor<1, dim>>          sgv(n), sgc(n);
+      std::vector<unsigned int>            component(n);
       for (unsigned int k = 0; k < n; ++k)
         component[k] = fe.system_to_component_index(k).first;
-      std::vector<double>         fphi(face_quadrature.size()),
+      std::vector<double> fphi(face_quadrature.size()),
         fphi_old(face_quadrature.size());
 
       for (const auto &cell : dof_handler.active_cell_iterators())
@@ -139,14 +140,13 @@ namespace livebridge
             fe_values[mu_x].get_function_gradients(solution, grad_mu);
             for (unsigned int q = 0; q < nq; ++q)
               {
-                const Point<dim> &x = fe_values.quadrature_point(q);
-                const double      w = weight(x) * fe_values.JxW(q);
-                const double      g_phi = source_phi ? source_phi(x) : 0.0;
-                const double      g_mu  = source_mu ? source_mu(x) : 0.0;
-                const double      rate  = (phi[q] - phi_old[q]) / dt;
-                const double      fprime =
-                  e.implicit_derivative(phi[q]) -
-                  e.explicit_derivative(phi_old[q]);
+                const Point<dim> &x      = fe_values.quadrature_point(q);
+                const double      w      = weight(x) * fe_values.JxW(q);
+                const double      g_phi  = source_phi ? source_phi(x) : 0.0;
+                const double      g_mu   = source_mu ? source_mu(x) : 0.0;
+                const double      rate   = (phi[q] - phi_old[q]) / dt;
+                const double      fprime = e.implicit_derivative(phi[q]) -
+                                      e.explicit_derivative(phi_old[q]);
                 const double f2 = e.implicit_second(phi[q]);
                 // shape values and gradients at q, evaluated once
                 for (unsigned int k = 0; k < n; ++k)
@@ -162,11 +162,12 @@ namespace livebridge
                     const Tensor<1, dim> &gvi = sgv[i];
                     const double          ci  = sc[i];
                     const Tensor<1, dim> &gci = sgc[i];
-                    // residual (phi equation tested with vi, mu equation with ci)
-                    cell_rhs(i) -=
-                      ((rate - g_phi) * vi + M * grad_mu[q] * gvi +
-                       (mu[q] - fprime - g_mu) * ci - kappa * grad_phi[q] * gci) *
-                      w;
+                    // residual (phi equation tested with vi, mu equation with
+                    // ci)
+                    cell_rhs(i) -= ((rate - g_phi) * vi + M * grad_mu[q] * gvi +
+                                    (mu[q] - fprime - g_mu) * ci -
+                                    kappa * grad_phi[q] * gci) *
+                                   w;
                     // rows of phi test functions: (vj vi/dt + M gcj.gvi);
                     // rows of mu test functions: (cj ci - f2 vj ci - kappa
                     // gvj.gci); FE_Q x FE_Q is primitive, so one of the two
@@ -174,8 +175,8 @@ namespace livebridge
                     const bool phi_row = component[i] == 0;
                     for (unsigned int j = 0; j < n; ++j)
                       cell_matrix(i, j) +=
-                        (phi_row ? sv[j] * vi / dt + M * (sgc[j] * gvi) :
-                                   sc[j] * ci - f2 * sv[j] * ci -
+                        (phi_row ? sv[j] * vi / dt + M * (sgc[j] * gvi)
+                                 : sc[j] * ci - f2 * sv[j] * ci -
                                      kappa * (sgv[j] * gci)) *
                         w;
                   }
@@ -229,15 +230,15 @@ namespace livebridge
     template <int dim>
     struct CahnHilliard<dim>::DirectSolverCache
     {
-      Epetra_LinearProblem                problem;
-      std::unique_ptr<Amesos_BaseSolver>  solver;
-      const Epetra_CrsMatrix             *matrix = nullptr;
-      bool                                valid  = false;
+      Epetra_LinearProblem               problem;
+      std::unique_ptr<Amesos_BaseSolver> solver;
+      const Epetra_CrsMatrix            *matrix = nullptr;
+      bool                               valid  = false;
       /** Factors exist (of some earlier Jacobian on this mesh). */
-      bool                                factored = false;
+      bool factored = false;
       /** The last GMRES solve was slow: refactorise at the next solve. */
-      bool                                refactor = false;
-      boost::signals2::scoped_connection  connection;
+      bool                               refactor = false;
+      boost::signals2::scoped_connection connection;
 
       /** Apply the stored LU factors: dst = LU^{-1} src. */
       void
@@ -258,19 +259,19 @@ namespace livebridge
     {
       if (!direct_solver_cache)
         {
-          direct_solver_cache = std::make_shared<DirectSolverCache>();
+          direct_solver_cache      = std::make_shared<DirectSolverCache>();
           DirectSolverCache *cache = direct_solver_cache.get();
-          cache->connection = triangulation.signals.any_change.connect(
+          cache->connection        = triangulation.signals.any_change.connect(
             [cache]() { cache->valid = false; });
         }
-      DirectSolverCache &cache = *direct_solver_cache;
-      const Epetra_CrsMatrix &A = system_matrix.trilinos_matrix();
+      DirectSolverCache      &cache = *direct_solver_cache;
+      const Epetra_CrsMatrix &A     = system_matrix.trilinos_matrix();
       if (!cache.valid || cache.matrix != &A)
         {
           cache.solver.reset();
           cache.factored = false;
           cache.problem.SetOperator(const_cast<Epetra_CrsMatrix *>(&A));
-          Amesos factory;
+          Amesos      factory;
           const char *name =
             settings.linear_solver == "mumps" ? "Amesos_Mumps" : "Amesos_Klu";
           cache.solver.reset(factory.Create(name, cache.problem));
@@ -287,15 +288,15 @@ namespace livebridge
         {
           // GMRES on the current Jacobian, preconditioned by the factors of
           // an earlier one (same mesh, nearby state and dt)
-          const unsigned int max_iterations = 30;
-          ReductionControl   control(max_iterations, 1e-300, 1e-10);
+          const unsigned int  max_iterations = 30;
+          ReductionControl    control(max_iterations, 1e-300, 1e-10);
           SolverGMRES<Vector> gmres(
             control, SolverGMRES<Vector>::AdditionalData(max_iterations + 2));
           try
             {
               update = 0;
               gmres.solve(system_matrix, update, system_rhs, cache);
-              iterations = control.last_step();
+              iterations     = control.last_step();
               cache.refactor = iterations > 8;
               constraints.distribute(update);
               return std::max(1u, iterations);
@@ -325,9 +326,9 @@ namespace livebridge
     {
       older_solution = old_solution;
       old_solution   = solution;
-      StepInfo     info;
-      Vector       u(locally_owned, mpi_communicator), du(locally_owned,
-                                                     mpi_communicator);
+      StepInfo info;
+      Vector   u(locally_owned, mpi_communicator),
+        du(locally_owned, mpi_communicator);
       u = solution;
       if (dt_old > 0 && has_older)
         {
@@ -382,7 +383,8 @@ namespace livebridge
           for (unsigned int k = 0; k < is_phi.size(); ++k)
             if (is_phi[k])
               max_du =
-                std::max(max_du, std::abs(du[locally_owned.nth_index_in_set(k)]));
+                std::max(max_du,
+                         std::abs(du[locally_owned.nth_index_in_set(k)]));
           max_du = Utilities::MPI::max(max_du, mpi_communicator);
           if (!std::isfinite(max_du) || max_du > 10 * scale)
             break;

@@ -13,7 +13,8 @@ namespace livebridge
         "Free energy",
         free_energy,
         "'tissue': F = int (6 sigma/eps) phi^2 (1-phi)^2 + (3 sigma eps/2) "
-        "|grad phi|^2 + plate wetting energy -sigma cos(theta) phi^2 (3-2 phi), "
+        "|grad phi|^2 + plate wetting energy -sigma cos(theta) phi^2 (3-2 "
+        "phi), "
         "with sigma = Mechanics/Surface tension, theta = Mechanics/Contact "
         "angle, eps = 'Interface width' (1-D profile (1+tanh(x/eps))/2 of "
         "tension sigma). 'double well': f = A (phi-c_alpha)^2 (c_beta-phi)^2, "
@@ -204,7 +205,8 @@ namespace livebridge
         "Initial phi: 'compressed sphere' (barrel of volume 4/3 pi R0^3 "
         "between the plates: a sphere of radius Rs >= R0 cut by the plates, "
         "Rs chosen so that the cut sphere keeps V0), 'cylinder' (radius "
-        "sqrt(V0/(pi b)), optionally perturbed by 'Perturbation'), 'sessile cap' (spherical cap of volume "
+        "sqrt(V0/(pi b)), optionally perturbed by 'Perturbation'), 'sessile "
+        "cap' (spherical cap of volume "
         "4/3 pi Rc^3, Rc = 'Cap radius', on the bottom plate with angle 'Cap "
         "angle'), 'cosine' (PFHub 1 field "
         "c0 + a (cos(0.105x)cos(0.11y) + (cos(0.13x)cos(0.087y))^2 + "

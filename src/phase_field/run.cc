@@ -71,14 +71,16 @@ namespace livebridge
           s.c_alpha = pf.c_alpha;
           s.c_beta  = pf.c_beta;
           // the 1-D profile is m + d tanh(x/l), l = sqrt(kappa/(2A))/d
-          s.epsilon = std::sqrt(s.kappa / (2 * s.A)) / (0.5 * (s.c_beta - s.c_alpha));
-          s.wetting = false;
+          s.epsilon =
+            std::sqrt(s.kappa / (2 * s.A)) / (0.5 * (s.c_beta - s.c_alpha));
+          s.wetting               = false;
           s.contact_line_mobility = pf.contact_line_mobility;
         }
       if (!s.mesh_file.empty() && !std::filesystem::exists(s.mesh_file))
         {
-          const auto alt = std::filesystem::path(parameters.source()).parent_path() /
-                           s.mesh_file;
+          const auto alt =
+            std::filesystem::path(parameters.source()).parent_path() /
+            s.mesh_file;
           if (std::filesystem::exists(alt))
             s.mesh_file = alt.string();
           else
@@ -99,20 +101,21 @@ namespace livebridge
       {
       public:
         InitialPhi(const SceneParameters &p, const CahnHilliardSettings &s)
-          : p(p)
-          , s(s)
-        {}
+            : p(p)
+            , s(s)
+        {
+        }
 
         double
         value(const Point<dim> &x, const unsigned int = 0) const override
         {
-          const auto  &ic    = p.phase_field;
-          const double b     = s.plate_gap;
-          const double V0    = p.geometry.initial_volume();
-          const double R0    = p.geometry.aggregate_radius;
-          const double z     = x[dim - 1];
-          const double r     = dim == 3 ? std::hypot(x[0], x[1]) : std::abs(x[0]);
-          const double ca    = s.c_alpha, cb = s.c_beta;
+          const auto  &ic = p.phase_field;
+          const double b  = s.plate_gap;
+          const double V0 = p.geometry.initial_volume();
+          const double R0 = p.geometry.aggregate_radius;
+          const double z  = x[dim - 1];
+          const double r  = dim == 3 ? std::hypot(x[0], x[1]) : std::abs(x[0]);
+          const double ca = s.c_alpha, cb = s.c_beta;
           const auto   from_distance = [&](const double d) {
             return ca + (cb - ca) * 0.5 * (1 - std::tanh(d / s.epsilon));
           };
@@ -126,10 +129,9 @@ namespace livebridge
           if (ic.shape == "cylinder")
             {
               const double a  = ic.perturbation;
-              const double Rm =
-                ic.cylinder_radius > 0 ?
-                  ic.cylinder_radius :
-                  std::sqrt(V0 / (pi * b * (1 + a * a / 2)));
+              const double Rm = ic.cylinder_radius > 0
+                                  ? ic.cylinder_radius
+                                  : std::sqrt(V0 / (pi * b * (1 + a * a / 2)));
               return from_distance(r - Rm * (1 + a * std::sin(pi * z / b)));
             }
           if (ic.shape == "sessile cap")
@@ -165,10 +167,10 @@ namespace livebridge
                    const std::string     &dir,
                    std::ostream          &log)
       {
-        Timer         timer;
-        const MPI_Comm comm = MPI_COMM_WORLD;
-        const bool    root = Utilities::MPI::this_mpi_process(comm) == 0;
-        const auto   &pf   = parameters.phase_field;
+        Timer                timer;
+        const MPI_Comm       comm = MPI_COMM_WORLD;
+        const bool           root = Utilities::MPI::this_mpi_process(comm) == 0;
+        const auto          &pf   = parameters.phase_field;
         CahnHilliardSettings settings = make_settings(parameters);
         CahnHilliard<dim>    ch(comm, settings);
         ch.make_mesh();
@@ -186,28 +188,27 @@ namespace livebridge
         ch.set_initial_condition(InitialPhi<dim>(parameters, settings));
 
         Outcome out;
-        out.max_level    = settings.max_level;
+        out.max_level     = settings.max_level;
         out.min_cell_size = ch.min_cell_size();
         TimeSeriesWriter series(dir + "/timeseries.csv");
         std::vector<std::pair<double, std::string>> pvd;
-        const double V0 = ch.volume();
-        out.initial_volume = V0;
-        out.initial_energy = ch.energy();
+        const double                                V0 = ch.volume();
+        out.initial_volume                             = V0;
+        out.initial_energy                             = ch.energy();
         const double scale = settings.c_beta - settings.c_alpha;
-        const bool   bridge_shape = pf.shape == "compressed sphere" ||
-                                  pf.shape == "cylinder";
-        const double t_end   = parameters.time.end_time;
-        const double every   = parameters.output.interval;
-        double       t = 0, dt = pf.initial_dt, dt_old = pf.initial_dt,
-               last_dt = 0;
-        double       energy_prev = out.initial_energy;
+        const bool   bridge_shape =
+          pf.shape == "compressed sphere" || pf.shape == "cylinder";
+        const double t_end = parameters.time.end_time;
+        const double every = parameters.output.interval;
+        double t = 0, dt = pf.initial_dt, dt_old = pf.initial_dt, last_dt = 0;
+        double energy_prev   = out.initial_energy;
         unsigned int counter = 0;
-        const auto   record = [&]() {
+        const auto   record  = [&]() {
           const ShapeMeasures m = ch.shape_measures();
           ObservableRecord    r;
-          r.t_h                 = t;
-          r.R1_um               = m.R1;
-          r.R_neck_um           = m.R_neck;
+          r.t_h       = t;
+          r.R1_um     = m.R1;
+          r.R_neck_um = m.R_neck;
           if (m.R2 && std::isfinite(*m.R2))
             r.R2_um = m.R2;
           r.r_contact_top_um    = m.r_contact_top;
@@ -220,7 +221,8 @@ namespace livebridge
           r.n_dofs              = ch.n_dofs();
           r.wall_s              = timer.wall_time();
           out.result.max_mass_balance_error =
-            std::max(out.result.max_mass_balance_error, std::abs(V - V0) / std::abs(V0));
+            std::max(out.result.max_mass_balance_error,
+                     std::abs(V - V0) / std::abs(V0));
           if (root)
             series.append(r);
           else
@@ -243,9 +245,9 @@ namespace livebridge
             }
         };
         record();
-        double next_output = every;
+        double next_output      = every;
         double assembly_seconds = 0, solve_seconds = 0;
-        bool   stop        = false;
+        bool   stop = false;
         while (!stop && t < t_end * (1 - 1e-12))
           {
             const double dt_try =
@@ -261,16 +263,19 @@ namespace livebridge
                 ++out.rejected_steps;
                 dt = dt_try / 4;
                 if (dt < pf.min_dt)
-                  throw std::runtime_error(
-                    "phase field: Newton failed with dt below Minimum time step");
+                  throw std::runtime_error("phase field: Newton failed with dt "
+                                           "below Minimum time step");
                 continue;
               }
             double factor = 2.0;
             if (out.result.steps > 0)
               {
-                const double err = ch.max_deviation_from_extrapolation(dt_try, dt_old) *
-                                   dt_try / (dt_try + dt_old) / scale;
-                factor = std::min(2.0, 0.9 * std::sqrt(pf.tolerance / std::max(err, 1e-300)));
+                const double err =
+                  ch.max_deviation_from_extrapolation(dt_try, dt_old) * dt_try /
+                  (dt_try + dt_old) / scale;
+                factor = std::min(2.0,
+                                  0.9 * std::sqrt(pf.tolerance /
+                                                  std::max(err, 1e-300)));
                 if (err > pf.tolerance && dt_try > pf.min_dt)
                   {
                     ch.reject_step();
@@ -300,11 +305,10 @@ namespace livebridge
             energy_prev = F;
             dt_old      = dt_try;
             // grow from the controller's step, not from an output-clipped one
-            const bool clipped =
-              dt_try < std::min(dt, pf.max_dt) * (1 - 1e-12);
-            dt = clipped ? (factor >= 1 ? dt : dt_try * factor) :
-                           dt_try * std::max(0.2, factor);
-            dt = std::min(dt, pf.max_dt);
+            const bool clipped = dt_try < std::min(dt, pf.max_dt) * (1 - 1e-12);
+            dt                 = clipped ? (factor >= 1 ? dt : dt_try * factor)
+                                         : dt_try * std::max(0.2, factor);
+            dt                 = std::min(dt, pf.max_dt);
             if (pf.refinement_interval > 0 &&
                 out.result.steps % pf.refinement_interval == 0)
               {
@@ -317,7 +321,8 @@ namespace livebridge
               stop = true;
             if (pf.max_steps > 0 && out.result.steps >= pf.max_steps)
               stop = true;
-            if (t >= next_output * (1 - 1e-12) || stop || t >= t_end * (1 - 1e-12))
+            if (t >= next_output * (1 - 1e-12) || stop ||
+                t >= t_end * (1 - 1e-12))
               {
                 record();
                 while (next_output <= t * (1 + 1e-12))
@@ -336,7 +341,8 @@ namespace livebridge
         out.wall_seconds = timer.wall_time();
         if (root)
           {
-            write_summary(parameters, out.records, out.result, out.wall_seconds, dir);
+            write_summary(
+              parameters, out.records, out.result, out.wall_seconds, dir);
             JsonSummary s;
             s.add("steps", out.result.steps);
             s.add("rejected_steps", (long long)out.rejected_steps);
@@ -344,20 +350,23 @@ namespace livebridge
             s.add("newton_iterations", (long long)out.newton_iterations);
             s.add("linear_solves", (long long)out.linear_solves);
             s.add("linear_iterations_per_step",
-                  out.result.steps > 0 ?
-                    double(out.linear_solves) / out.result.steps : 0.0);
+                  out.result.steps > 0
+                    ? double(out.linear_solves) / out.result.steps
+                    : 0.0);
             s.add("assembly_s", assembly_seconds);
             s.add("linear_solve_s", solve_seconds);
             s.add("linear_solve_s_per_newton_iteration",
-                  out.newton_iterations > 0 ?
-                    solve_seconds / out.newton_iterations : 0.0);
+                  out.newton_iterations > 0
+                    ? solve_seconds / out.newton_iterations
+                    : 0.0);
             s.add("reuse_factorisation", settings.reuse_factorisation);
             s.add("linear_solver", settings.linear_solver);
             s.add("n_dofs", (long long)out.n_dofs);
             s.add("n_cells", (long long)out.n_cells);
             s.add("max_level", (long long)out.max_level);
             s.add("min_cell_size_um", out.min_cell_size);
-            s.add("cells_across_2eps", 2 * settings.epsilon / out.min_cell_size);
+            s.add("cells_across_2eps",
+                  2 * settings.epsilon / out.min_cell_size);
             s.add("initial_volume", out.initial_volume);
             s.add("final_volume", out.final_volume);
             s.add("volume_relative_error",
@@ -365,7 +374,8 @@ namespace livebridge
                     std::abs(out.initial_volume));
             s.add("initial_energy", out.initial_energy);
             s.add("final_energy", out.final_energy);
-            s.add("max_relative_energy_increase_per_step", out.max_energy_increase);
+            s.add("max_relative_energy_increase_per_step",
+                  out.max_energy_increase);
             s.add("final_time_h", out.final_time);
             s.add("ranks", (long long)Utilities::MPI::n_mpi_processes(comm));
             s.add("wall_s", out.wall_seconds);

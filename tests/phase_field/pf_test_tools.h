@@ -13,8 +13,9 @@
 namespace pf_test
 {
   inline livebridge::phase_field::Outcome
-  run_scene(const std::string &scene, const std::vector<std::string> &sets,
-            const std::string &tag)
+  run_scene(const std::string              &scene,
+            const std::vector<std::string> &sets,
+            const std::string              &tag)
   {
     livebridge::SceneParameters p;
     p.read(std::string(LIVEBRIDGE_SOURCE_DIR) + "/prm/verification/" + scene,

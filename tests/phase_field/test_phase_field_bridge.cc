@@ -20,29 +20,30 @@ namespace
     const std::string tag = std::to_string((int)R0) + "_" +
                             std::to_string((int)(100 * C)) + "_" +
                             std::to_string((int)theta_deg);
-    const auto out = pf_test::run_scene(
-      "static_bridge.prm",
-      {"Geometry/Aggregate radius=" + std::to_string(R0),
-       "Geometry/Compression ratio=" + std::to_string(C),
-       "Mechanics/Contact angle=" + std::to_string(theta_deg),
-       "Output/Interval=1e5"},
-      "bridge" + tag);
+    const auto out =
+      pf_test::run_scene("static_bridge.prm",
+                         {"Geometry/Aggregate radius=" + std::to_string(R0),
+                          "Geometry/Compression ratio=" + std::to_string(C),
+                          "Mechanics/Contact angle=" +
+                            std::to_string(theta_deg),
+                          "Output/Interval=1e5"},
+                         "bridge" + tag);
     const auto &m = out.final_shape;
     ASSERT_TRUE(m.R1 && m.r_contact_top && m.r_contact_bottom &&
                 m.enclosed_volume);
-    const double b = 2 * R0 * (1 - C);
+    const double                         b = 2 * R0 * (1 - C);
     const livebridge::YoungLaplaceBridge yl(b,
                                             theta_deg * dealii::numbers::PI /
                                               180);
     const auto shape = yl.solve_for_volume(*m.enclosed_volume);
     std::cout << "R0 " << R0 << " C " << C << " theta " << theta_deg
               << ": phase field R1 " << *m.R1 << " r_c " << *m.r_contact_top
-              << "/" << *m.r_contact_bottom << " R2 "
-              << (m.R2 ? *m.R2 : 0.0) << " | Young-Laplace R1 " << shape.R1
-              << " r_c " << shape.contact_radius << " | V_enclosed "
-              << *m.enclosed_volume << " int phi " << out.final_volume
-              << " | steps " << out.result.steps << " wall "
-              << out.wall_seconds << " s" << std::endl;
+              << "/" << *m.r_contact_bottom << " R2 " << (m.R2 ? *m.R2 : 0.0)
+              << " | Young-Laplace R1 " << shape.R1 << " r_c "
+              << shape.contact_radius << " | V_enclosed " << *m.enclosed_volume
+              << " int phi " << out.final_volume << " | steps "
+              << out.result.steps << " wall " << out.wall_seconds << " s"
+              << std::endl;
     EXPECT_NEAR(*m.R1 / shape.R1, 1.0, 0.02);
     EXPECT_NEAR(*m.r_contact_top / shape.contact_radius, 1.0, 0.02);
     EXPECT_NEAR(*m.r_contact_bottom / shape.contact_radius, 1.0, 0.02);

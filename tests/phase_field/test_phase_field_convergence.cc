@@ -43,13 +43,14 @@ TEST(PhaseFieldConvergence, DISABLED_SessileDrop45)
   for (const auto &[eps, cells] : std::vector<std::pair<double, double>>{
          {8, 4}, {4, 4}, {2, 4}, {4, 2}, {4, 8}, {8, 8}, {2, 8}})
     {
-      const auto out = pf_test::run_scene(
-        "sessile_drop.prm",
-        {"Mechanics/Contact angle=45",
-         "Phase field/Interface width=" + std::to_string(eps),
-         "Mesh/Cells per interface=" + std::to_string(cells),
-         "Output/Interval=1e5"},
-        "conv_sessile");
+      const auto out =
+        pf_test::run_scene("sessile_drop.prm",
+                           {"Mechanics/Contact angle=45",
+                            "Phase field/Interface width=" +
+                              std::to_string(eps),
+                            "Mesh/Cells per interface=" + std::to_string(cells),
+                            "Output/Interval=1e5"},
+                           "conv_sessile");
       const double a = sessile_angle(out, eps);
       std::cout << "| " << eps << " | " << cells << " | " << std::fixed
                 << std::setprecision(2) << a << " | " << a - theta << " | "
@@ -61,26 +62,27 @@ TEST(PhaseFieldConvergence, DISABLED_SessileDrop45)
 
 TEST(PhaseFieldConvergence, DISABLED_StaticBridge60)
 {
-  const double b = 140, theta = 60;
+  const double                         b = 140, theta = 60;
   const livebridge::YoungLaplaceBridge yl(b, theta * dealii::numbers::PI / 180);
   for (const auto &[eps, cells] : std::vector<std::pair<double, double>>{
          {8, 4}, {4, 4}, {2, 4}, {8, 8}, {4, 8}, {2, 8}})
     {
-      const auto out = pf_test::run_scene(
-        "static_bridge.prm",
-        {"Mechanics/Contact angle=60",
-         "Phase field/Interface width=" + std::to_string(eps),
-         "Mesh/Cells per interface=" + std::to_string(cells),
-         "Output/Interval=1e5"},
-        "conv_bridge");
+      const auto out =
+        pf_test::run_scene("static_bridge.prm",
+                           {"Mechanics/Contact angle=60",
+                            "Phase field/Interface width=" +
+                              std::to_string(eps),
+                            "Mesh/Cells per interface=" + std::to_string(cells),
+                            "Output/Interval=1e5"},
+                           "conv_bridge");
       const auto &m = out.final_shape;
       ASSERT_TRUE(m.R1 && m.r_contact_top && m.enclosed_volume);
       const auto s = yl.solve_for_volume(*m.enclosed_volume);
       std::cout << "| " << eps << " | " << cells << " | " << std::fixed
-                << std::setprecision(3) << *m.R1 << " | " << s.R1 << " | " << std::setprecision(2)
-                << 100 * (*m.R1 / s.R1 - 1) << " % | " << std::setprecision(3)
-                << *m.r_contact_top << " | " << s.contact_radius << " | "
-                << std::setprecision(2)
+                << std::setprecision(3) << *m.R1 << " | " << s.R1 << " | "
+                << std::setprecision(2) << 100 * (*m.R1 / s.R1 - 1) << " % | "
+                << std::setprecision(3) << *m.r_contact_top << " | "
+                << s.contact_radius << " | " << std::setprecision(2)
                 << 100 * (*m.r_contact_top / s.contact_radius - 1) << " % | "
                 << std::setprecision(4)
                 << out.final_volume / *m.enclosed_volume - 1 << " | "

@@ -17,13 +17,13 @@ namespace
   livebridge::phase_field::Outcome
   spread(const std::string &gamma, const double t_end)
   {
-    return pf_test::run_scene(
-      "sessile_drop.prm",
-      {"Mechanics/Contact angle=45",
-       "Mechanics/Contact line mobility=" + gamma,
-       "Time/End time=" + std::to_string(t_end),
-       "Output/Interval=" + std::to_string(t_end)},
-      "friction_" + gamma + "_" + std::to_string((int)t_end));
+    return pf_test::run_scene("sessile_drop.prm",
+                              {"Mechanics/Contact angle=45",
+                               "Mechanics/Contact line mobility=" + gamma,
+                               "Time/End time=" + std::to_string(t_end),
+                               "Output/Interval=" + std::to_string(t_end)},
+                              "friction_" + gamma + "_" +
+                                std::to_string((int)t_end));
   }
   double
   contact_radius(const livebridge::phase_field::Outcome &out)
@@ -35,9 +35,9 @@ namespace
 
 TEST(PhaseFieldFriction, ConvergesToStaticCondition)
 {
-  const auto   ref = spread("0", 0.1);
-  const double r_s = contact_radius(ref);
-  const double r_0 = *ref.records.front().r_contact_bottom_um;
+  const auto          ref = spread("0", 0.1);
+  const double        r_s = contact_radius(ref);
+  const double        r_0 = *ref.records.front().r_contact_bottom_um;
   std::vector<double> err;
   for (const std::string g : {"1", "10", "100", "1000"})
     {

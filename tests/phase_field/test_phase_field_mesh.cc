@@ -18,12 +18,13 @@ namespace
 
 TEST(PhaseFieldMesh, GmshSlabEqualsGridGenerator)
 {
-  const std::vector<std::string> sets = {"Mechanics/Contact angle=120",
-                                         "Output/Interval=1e5"};
-  auto with_file = sets;
+  const std::vector<std::string> sets      = {"Mechanics/Contact angle=120",
+                                              "Output/Interval=1e5"};
+  auto                           with_file = sets;
   with_file.push_back("Mesh/File=" + mesh_dir + "/slab_axisymmetric.msh");
-  const auto gg   = pf_test::run_scene("static_bridge.prm", sets, "mesh_gg");
-  const auto gmsh = pf_test::run_scene("static_bridge.prm", with_file, "mesh_gmsh");
+  const auto gg = pf_test::run_scene("static_bridge.prm", sets, "mesh_gg");
+  const auto gmsh =
+    pf_test::run_scene("static_bridge.prm", with_file, "mesh_gmsh");
   const auto &a = gg.final_shape, &b = gmsh.final_shape;
   ASSERT_TRUE(a.R1 && a.r_contact_top && a.r_contact_bottom && b.R1 &&
               b.r_contact_top && b.r_contact_bottom);
@@ -46,14 +47,16 @@ TEST(PhaseFieldMesh, GmshSlabEqualsGridGenerator)
 
 TEST(PhaseFieldMesh, GmshCylinder3D)
 {
-  const std::vector<std::string> sets = {
-    "Phase field/Interface width=16", "Mesh/Cells per interface=2",
-    "Phase field/Linear solver=direct", "Time/End time=1e-4",
-    "Output/Interval=1e-4"};
-  auto with_file = sets;
+  const std::vector<std::string> sets      = {"Phase field/Interface width=16",
+                                              "Mesh/Cells per interface=2",
+                                              "Phase field/Linear solver=direct",
+                                              "Time/End time=1e-4",
+                                              "Output/Interval=1e-4"};
+  auto                           with_file = sets;
   with_file.push_back("Mesh/File=" + mesh_dir + "/cylinder_3d.msh");
-  const auto gg   = pf_test::run_scene("bridge_3d.prm", sets, "mesh3d_gg");
-  const auto gmsh = pf_test::run_scene("bridge_3d.prm", with_file, "mesh3d_gmsh");
+  const auto gg = pf_test::run_scene("bridge_3d.prm", sets, "mesh3d_gg");
+  const auto gmsh =
+    pf_test::run_scene("bridge_3d.prm", with_file, "mesh3d_gmsh");
   ASSERT_FALSE(gg.records.empty());
   ASSERT_FALSE(gmsh.records.empty());
   const auto &a = gg.records.front(), &b = gmsh.records.front();

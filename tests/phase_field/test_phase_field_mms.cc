@@ -37,7 +37,7 @@ namespace
   laplacian(const Point<2> &p, const double k, const bool axisymmetric)
   {
     const double r = p[0], Z = std::cos(pi * (p[1] + 0.5));
-    double       v = -k * k * std::cos(k * r) * Z - pi * pi * std::cos(k * r) * Z;
+    double v = -k * k * std::cos(k * r) * Z - pi * pi * std::cos(k * r) * Z;
     if (axisymmetric)
       v += -k * std::sin(k * r) / r * Z;
     return v;
@@ -47,8 +47,9 @@ namespace
   {
   public:
     explicit Exact(const bool phi)
-      : phi(phi)
-    {}
+        : phi(phi)
+    {
+    }
     double
     value(const Point<2> &p, const unsigned int = 0) const override
     {
@@ -58,8 +59,10 @@ namespace
   };
 
   std::vector<double>
-  errors(const unsigned int degree, const unsigned int level,
-         const bool axisymmetric, const bool split)
+  errors(const unsigned int degree,
+         const unsigned int level,
+         const bool         axisymmetric,
+         const bool         split)
   {
     CahnHilliardSettings s;
     s.axisymmetric  = axisymmetric;
@@ -96,17 +99,18 @@ namespace
   }
 
   void
-  check_order(const unsigned int degree, const bool axisymmetric,
-              const bool split)
+  check_order(const unsigned int degree,
+              const bool         axisymmetric,
+              const bool         split)
   {
     std::vector<std::vector<double>> e;
     for (unsigned int level = 2; level <= (degree == 1 ? 6u : 5u); ++level)
       e.push_back(errors(degree, level, axisymmetric, split));
     for (unsigned int c = 0; c < 2; ++c)
       {
-        const double order =
-          std::log2(e[e.size() - 2][c] / e[e.size() - 1][c]);
-        std::cout << "degree " << degree << (axisymmetric ? " axisymmetric" : " cartesian")
+        const double order = std::log2(e[e.size() - 2][c] / e[e.size() - 1][c]);
+        std::cout << "degree " << degree
+                  << (axisymmetric ? " axisymmetric" : " cartesian")
                   << (split ? " convex splitting" : " implicit")
                   << (c == 0 ? " phi" : " mu") << ": L2 errors";
         for (const auto &x : e)

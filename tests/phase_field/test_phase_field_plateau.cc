@@ -27,18 +27,18 @@ namespace
 
 TEST(PhaseFieldPlateau, StableBelowPiR)
 {
-  const double R   = 50;
-  const auto   out = pf_test::run_scene("plateau_rayleigh.prm",
-                                      {"Geometry/Plate gap=" +
-                                         std::to_string(0.9 * M_PI * R),
-                                       "Time/End time=20",
-                                       "Output/Interval=2"},
-                                      "plateau_stable");
+  const double R = 50;
+  const auto   out =
+    pf_test::run_scene("plateau_rayleigh.prm",
+                       {"Geometry/Plate gap=" + std::to_string(0.9 * M_PI * R),
+                        "Time/End time=20",
+                        "Output/Interval=2"},
+                       "plateau_stable");
   const auto a = asymmetry(out);
   for (std::size_t k = 0; k < a.size(); ++k)
     std::cout << "b = 0.9 pi R, t = " << out.records[k].t_h
-              << " h: r_top - r_bottom = " << a[k] << " um, R_neck = "
-              << *out.records[k].R_neck_um << std::endl;
+              << " h: r_top - r_bottom = " << a[k]
+              << " um, R_neck = " << *out.records[k].R_neck_um << std::endl;
   ASSERT_EQ(a.size(), 11u);
   EXPECT_NEAR(a.front(), 2 * 0.05 * R, 0.05);
   for (std::size_t k = 1; k < a.size(); ++k)
@@ -56,19 +56,19 @@ TEST(PhaseFieldPlateau, StableBelowPiR)
 
 TEST(PhaseFieldPlateau, PinchesAbovePiR)
 {
-  const double R   = 50;
-  const auto   out = pf_test::run_scene("plateau_rayleigh.prm",
-                                      {"Geometry/Plate gap=" +
-                                         std::to_string(1.1 * M_PI * R),
-                                       "Time/End time=40",
-                                       "Output/Interval=2",
-                                       "Model/Stop at rupture=true"},
-                                      "plateau_unstable");
+  const double R = 50;
+  const auto   out =
+    pf_test::run_scene("plateau_rayleigh.prm",
+                       {"Geometry/Plate gap=" + std::to_string(1.1 * M_PI * R),
+                        "Time/End time=40",
+                        "Output/Interval=2",
+                        "Model/Stop at rupture=true"},
+                       "plateau_unstable");
   const auto a = asymmetry(out);
   for (std::size_t k = 0; k < a.size(); ++k)
     std::cout << "b = 1.1 pi R, t = " << out.records[k].t_h
-              << " h: r_top - r_bottom = " << a[k] << " um, R_neck = "
-              << *out.records[k].R_neck_um << std::endl;
+              << " h: r_top - r_bottom = " << a[k]
+              << " um, R_neck = " << *out.records[k].R_neck_um << std::endl;
   ASSERT_TRUE(out.result.ruptured);
   EXPECT_LT(out.result.t_rupture, 40.0);
   ASSERT_GE(a.size(), 3u);

@@ -16,15 +16,14 @@ namespace
   void
   check_sessile(const double theta_deg)
   {
-    const std::string th = std::to_string((int)theta_deg);
-    const auto        out =
-      pf_test::run_scene("sessile_drop.prm",
-                         {"Mechanics/Contact angle=" + th,
-                          "Initial condition/Cap angle=90",
-                          "Output/Interval=1e5"},
-                         "sessile" + th);
-    const double b  = 100, eps = 4;
-    const double zp = -b / 2;
+    const std::string th  = std::to_string((int)theta_deg);
+    const auto        out = pf_test::run_scene("sessile_drop.prm",
+                                        {"Mechanics/Contact angle=" + th,
+                                                "Initial condition/Cap angle=90",
+                                                "Output/Interval=1e5"},
+                                        "sessile" + th);
+    const double      b = 100, eps = 4;
+    const double      zp = -b / 2;
     std::vector<std::array<double, 2>> pts;
     for (const auto &x : out.final_shape.contour)
       if (x[1] > zp + 3 * eps)
@@ -34,9 +33,10 @@ namespace
     for (std::size_t i = 0; i < n; ++i)
       pts.push_back({-pts[i][0], pts[i][1]});
     ASSERT_GT(pts.size(), 20u);
-    const auto   c     = livebridge::fit_circle(pts);
-    const double theta = std::acos(std::clamp((zp - c.y) / c.radius, -1.0, 1.0)) *
-                         180 / dealii::numbers::PI;
+    const auto   c = livebridge::fit_circle(pts);
+    const double theta =
+      std::acos(std::clamp((zp - c.y) / c.radius, -1.0, 1.0)) * 180 /
+      dealii::numbers::PI;
     std::cout << "Young angle " << theta_deg << ": measured " << theta
               << " deg, cap radius " << c.radius << " um, steps "
               << out.result.steps << ", cells " << out.n_cells << std::endl;

@@ -38,32 +38,32 @@ namespace livebridge
     struct CahnHilliardSettings
     {
       // geometry
-      bool         axisymmetric = true; ///< dim = 2: (r,z) with r-weights
-      double       plate_gap     = 1.0; ///< b: plates at z = -b/2, +b/2
-      double       domain_radius = 1.0; ///< R: truncation radius
-      std::string  mesh_file;           ///< empty: GridGenerator
+      bool         axisymmetric  = true; ///< dim = 2: (r,z) with r-weights
+      double       plate_gap     = 1.0;  ///< b: plates at z = -b/2, +b/2
+      double       domain_radius = 1.0;  ///< R: truncation radius
+      std::string  mesh_file;            ///< empty: GridGenerator
       unsigned int coarse_cells_across_gap = 1;
       unsigned int min_level = 2, max_level = 4;
       double       refinement_threshold = 1e-3;
       // model: f = A (phi-ca)^2 (cb-phi)^2, kappa/2 |grad phi|^2
-      double       A = 1, c_alpha = 0, c_beta = 1, kappa = 1, mobility = 1;
-      double       epsilon = 1; ///< interface width used for the IC profile
+      double A = 1, c_alpha = 0, c_beta = 1, kappa = 1, mobility = 1;
+      double epsilon = 1; ///< interface width used for the IC profile
       /** Wetting energy f_w = -sigma cos(theta) s^2 (3 - 2 s),
        *  s = (phi-ca)/(cb-ca), on both plates; off when wetting = false. */
-      bool         wetting   = false;
-      double       sigma     = 0, cos_theta = 0;
+      bool   wetting = false;
+      double sigma = 0, cos_theta = 0;
       /** Contact-line mobility Gamma_w; 0: static wetting condition. */
       double       contact_line_mobility = 0;
-      unsigned int degree = 1;
+      unsigned int degree                = 1;
       /** true: Eyre convex splitting; false: fully implicit (minimising
        *  movement) backward Euler, energy checked by the driver. */
-      bool         convex_splitting = false;
-      std::string  linear_solver = "direct";
+      bool        convex_splitting = false;
+      std::string linear_solver    = "direct";
       /** Keep the LU factors of an earlier Jacobian and solve by GMRES
        *  preconditioned with them; refactorise when GMRES slows down. */
       bool         reuse_factorisation = true;
-      double       newton_tolerance = 1e-9;
-      unsigned int max_newton       = 12;
+      double       newton_tolerance    = 1e-9;
+      unsigned int max_newton          = 12;
     };
 
     /** Result of one attempted time step. */
@@ -74,7 +74,7 @@ namespace livebridge
       unsigned int linear_iterations = 0;
       double       residual          = 0;
       /** Wall time [s] spent in assembly and in the linear solves. */
-      double       assembly_seconds = 0, solve_seconds = 0;
+      double assembly_seconds = 0, solve_seconds = 0;
     };
 
     /** Shape measures of the phi = 1/2 surface (DESIGN.md §5), all ranks. */
@@ -156,15 +156,18 @@ namespace livebridge
       ShapeMeasures
       shape_measures() const;
 
-      /** Write solution_NNNN.vtu/.pvtu into directory; returns the pvtu name. */
+      /** Write solution_NNNN.vtu/.pvtu into directory; returns the pvtu name.
+       */
       std::string
-      write_output(const std::string &directory, unsigned int counter,
-                   double time) const;
+      write_output(const std::string &directory,
+                   unsigned int       counter,
+                   double             time) const;
 
       /** L2 error of component c (0 phi, 1 mu), r-weighted in
        *  axisymmetric mode (without 2 pi). */
       double
-      l2_error(const dealii::Function<dim> &exact, unsigned int component) const;
+      l2_error(const dealii::Function<dim> &exact,
+               unsigned int                 component) const;
 
       /** Optional manufactured sources g_phi, g_mu added to the phi and mu
        *  equations: d phi/dt - div(M grad mu) = g_phi, mu - f' + kappa Lap
@@ -226,15 +229,15 @@ namespace livebridge
       double
       geometric_factor() const;
 
-      MPI_Comm                                  mpi_communicator;
-      CahnHilliardSettings                      settings;
+      MPI_Comm                                          mpi_communicator;
+      CahnHilliardSettings                              settings;
       dealii::parallel::distributed::Triangulation<dim> triangulation;
-      dealii::FESystem<dim>                     fe;
-      dealii::DoFHandler<dim>                   dof_handler;
-      dealii::IndexSet                          locally_owned, locally_relevant;
-      dealii::AffineConstraints<double>         constraints;
-      dealii::TrilinosWrappers::SparseMatrix    system_matrix;
-      Vector                                    system_rhs;
+      dealii::FESystem<dim>                             fe;
+      dealii::DoFHandler<dim>                           dof_handler;
+      dealii::IndexSet                       locally_owned, locally_relevant;
+      dealii::AffineConstraints<double>      constraints;
+      dealii::TrilinosWrappers::SparseMatrix system_matrix;
+      Vector                                 system_rhs;
       /** Ghosted: current (n+1 after a step), old (n), older (n-1). */
       Vector solution, old_solution, older_solution;
       bool   has_older = false;

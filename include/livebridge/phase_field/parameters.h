@@ -20,7 +20,8 @@ namespace livebridge
     struct PhaseFieldParameters
     {
       // --- Phase field ---
-      /** "tissue" (A, kappa from sigma, epsilon) or "double well" (A, kappa). */
+      /** "tissue" (A, kappa from sigma, epsilon) or "double well" (A, kappa).
+       */
       std::string free_energy = "tissue";
       /** Interface width epsilon [µm] (tissue free energy). */
       double interface_width = 4.0;
@@ -61,13 +62,13 @@ namespace livebridge
 
       // --- Time stepping ---
       /** implicit | convex splitting */
-      std::string scheme = "implicit";
-      double initial_dt           = 1.0e-3;
-      double min_dt               = 1.0e-8;
-      double max_dt               = 1.0;
-      double tolerance            = 1.0e-3;
-      double newton_tolerance     = 1.0e-9;
-      unsigned int max_newton     = 12;
+      std::string  scheme           = "implicit";
+      double       initial_dt       = 1.0e-3;
+      double       min_dt           = 1.0e-8;
+      double       max_dt           = 1.0;
+      double       tolerance        = 1.0e-3;
+      double       newton_tolerance = 1.0e-9;
+      unsigned int max_newton       = 12;
       /** Stop when a step of Maximum time step changes phi by less than
        *  this (scaled to the wells) (0: never). */
       double steady_state_change = 0.0;

@@ -23,11 +23,11 @@ namespace livebridge
       RunResult                     result;
       std::vector<ObservableRecord> records;
       ShapeMeasures                 final_shape;
-      double initial_volume = 0, final_volume = 0;
+      double                        initial_volume = 0, final_volume = 0;
       /** Largest F^{n+1} - F^n over steps without remeshing, relative to |F^0|
        *  (negative: decreased at every step). */
-      double max_energy_increase = -1e300;
-      double initial_energy = 0, final_energy = 0;
+      double             max_energy_increase = -1e300;
+      double             initial_energy = 0, final_energy = 0;
       unsigned long long newton_iterations = 0, linear_solves = 0;
       unsigned int       rejected_steps = 0, remeshes = 0;
       double             final_time = 0, wall_seconds = 0;
