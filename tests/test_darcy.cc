@@ -99,7 +99,9 @@ TEST(Darcy, ManufacturedPressureConvergesAtOrderPPlusOne)
           std::cout << "Q" << degree << ": L2 error " << errors[i] << ", order "
                     << order << '\n';
           if (i >= 2)
-            EXPECT_NEAR(order, degree + 1.0, 0.2) << "Q" << degree;
+            {
+              EXPECT_NEAR(order, degree + 1.0, 0.2) << "Q" << degree;
+            }
         }
     }
 }

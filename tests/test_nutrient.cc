@@ -147,7 +147,9 @@ TEST(Nutrient, ManufacturedSolutionConvergesAtOrderPPlusOne)
           std::cout << "Q" << degree << " level " << i << ": L2 error "
                     << errors[i] << ", order " << order << '\n';
           if (i >= 2)
-            EXPECT_NEAR(order, degree + 1.0, 0.25) << "Q" << degree;
+            {
+              EXPECT_NEAR(order, degree + 1.0, 0.25) << "Q" << degree;
+            }
         }
     }
 }
