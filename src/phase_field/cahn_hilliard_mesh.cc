@@ -154,6 +154,20 @@ namespace livebridge
       dof_handler.distribute_dofs(fe);
       locally_owned = dof_handler.locally_owned_dofs();
       DoFTools::extract_locally_relevant_dofs(dof_handler, locally_relevant);
+      owned_dof_is_phi.assign(locally_owned.n_elements(), false);
+      {
+        std::vector<types::global_dof_index> idx(fe.n_dofs_per_cell());
+        for (const auto &cell : dof_handler.active_cell_iterators())
+          if (cell->is_locally_owned())
+            {
+              cell->get_dof_indices(idx);
+              for (unsigned int k = 0; k < idx.size(); ++k)
+                if (locally_owned.is_element(idx[k]) &&
+                    fe.system_to_component_index(k).first == 0)
+                  owned_dof_is_phi[locally_owned.index_within_set(idx[k])] =
+                    true;
+            }
+      }
       constraints.clear();
       constraints.reinit(locally_relevant);
       DoFTools::make_hanging_node_constraints(dof_handler, constraints);
@@ -308,19 +322,7 @@ namespace livebridge
           const double ca = settings.c_alpha, cb = settings.c_beta;
           Vector       g(locally_owned, mpi_communicator);
           // component of each owned DoF
-          std::vector<bool> is_phi(dof_handler.n_locally_owned_dofs());
-          {
-            std::vector<types::global_dof_index> idx(fe.n_dofs_per_cell());
-            for (const auto &cell : dof_handler.active_cell_iterators())
-              if (cell->is_locally_owned())
-                {
-                  cell->get_dof_indices(idx);
-                  for (unsigned int k = 0; k < idx.size(); ++k)
-                    if (locally_owned.is_element(idx[k]) &&
-                        fe.system_to_component_index(k).first == 0)
-                      is_phi[locally_owned.index_within_set(idx[k])] = true;
-                }
-          }
+          const std::vector<bool> &is_phi = owned_dof_is_phi;
           for (unsigned int k = 0; k < is_phi.size(); ++k)
             if (is_phi[k])
               {

@@ -344,19 +344,7 @@ namespace livebridge
       const FEValuesExtractors::Scalar phi_x(0);
       const ComponentMask              phi_mask = fe.component_mask(phi_x);
       // owned DoFs of phi, for the update norm
-      std::vector<bool> is_phi(locally_owned.n_elements(), false);
-      {
-        std::vector<types::global_dof_index> idx(fe.n_dofs_per_cell());
-        for (const auto &cell : dof_handler.active_cell_iterators())
-          if (cell->is_locally_owned())
-            {
-              cell->get_dof_indices(idx);
-              for (unsigned int k = 0; k < idx.size(); ++k)
-                if (locally_owned.is_element(idx[k]) &&
-                    fe.system_to_component_index(k).first == 0)
-                  is_phi[locally_owned.index_within_set(idx[k])] = true;
-            }
-      }
+      const std::vector<bool> &is_phi = owned_dof_is_phi;
       (void)phi_mask;
       for (unsigned int it = 0; it < settings.max_newton; ++it)
         {

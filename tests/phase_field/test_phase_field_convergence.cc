@@ -1,6 +1,6 @@
 // epsilon-convergence tables of docs/verification.md (not part of ctest:
 // DISABLED_, several minutes). Run:
-//   tests/livebridge_pf_tests --gtest_also_run_disabled_tests \
+//   tests/livebridge_pf_tests --gtest_also_run_disabled_tests
 //     --gtest_filter='*Convergence*'
 // Sessile drop (45 degrees): contact-angle error against eps and cells per
 // 2 eps. Static bridge (R0 = 100, C = 0.3, theta = 60): R1 and r_contact

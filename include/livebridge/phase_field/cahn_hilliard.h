@@ -234,7 +234,9 @@ namespace livebridge
       dealii::parallel::distributed::Triangulation<dim> triangulation;
       dealii::FESystem<dim>                             fe;
       dealii::DoFHandler<dim>                           dof_handler;
-      dealii::IndexSet                       locally_owned, locally_relevant;
+      dealii::IndexSet locally_owned, locally_relevant;
+      /** For each locally owned DoF: does it belong to phi? */
+      std::vector<bool>                      owned_dof_is_phi;
       dealii::AffineConstraints<double>      constraints;
       dealii::TrilinosWrappers::SparseMatrix system_matrix;
       Vector                                 system_rhs;
