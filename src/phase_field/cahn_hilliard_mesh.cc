@@ -191,6 +191,15 @@ namespace livebridge
       old_solution.reinit(locally_owned, locally_relevant, mpi_communicator);
       older_solution.reinit(locally_owned, locally_relevant, mpi_communicator);
       oldest_solution.reinit(locally_owned, locally_relevant, mpi_communicator);
+      if (settings.linear_solver == "amg")
+        {
+          if (!block_preconditioner)
+            block_preconditioner =
+              std::make_unique<BlockPreconditioner<dim>>(triangulation,
+                                                         settings.degree,
+                                                         settings.axisymmetric);
+          block_preconditioner->setup(dof_handler);
+        }
     }
 
     namespace

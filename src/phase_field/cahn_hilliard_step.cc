@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace livebridge
 {
@@ -120,10 +121,10 @@ namespace livebridge
       std::vector<double> phi(nq), phi_old(nq), phi_older(nq), mu(nq);
       // d phi/dt = a0 phi^{n+1} + a1 phi^n + a2 phi^{n-1}: backward Euler, or
       // variable-step BDF2 with omega = dt/dt_old (step())
-      const double om = bdf2_ratio;
-      const double a0 = om > 0 ? (1 + 2 * om) / ((1 + om) * dt) : 1 / dt;
-      const double a1 = om > 0 ? -(1 + om) / dt : -1 / dt;
-      const double a2 = om > 0 ? om * om / ((1 + om) * dt) : 0.0;
+      const double                om = bdf2_ratio;
+      const double                a0 = time_coefficient(dt);
+      const double                a1 = om > 0 ? -(1 + om) / dt : -1 / dt;
+      const double                a2 = om > 0 ? om * om / ((1 + om) * dt) : 0.0;
       std::vector<Tensor<1, dim>> grad_phi(nq), grad_mu(nq);
       std::vector<double>         sv(n), sc(n);
       std::vector<Tensor<1, dim>> sgv(n), sgc(n);
@@ -281,8 +282,43 @@ namespace livebridge
 
     template <int dim>
     unsigned int
+    CahnHilliard<dim>::solve_linear_iterative(Vector &update)
+    {
+      block_preconditioner->set_jacobian(system_matrix);
+      // Inexact Newton: aim at a relative reduction of 1e-8, accept 1e-4
+      // (the forcing term of Eisenstat and Walker's choice 1) when GMRES
+      // stalls, which happens near equilibrium when the Jacobian has the
+      // near-null modes of a neutral interface shift. The Newton test is on
+      // the size of the update, so a 1e-4 accurate update changes only how
+      // fast Newton converges, not the converged state.
+      const double         r0 = system_rhs.l2_norm();
+      SolverControl        control(linear_max_iterations, 1e-8 * r0);
+      SolverFGMRES<Vector> gmres(control,
+                                 SolverFGMRES<Vector>::AdditionalData(100));
+      update = 0;
+      try
+        {
+          gmres.solve(system_matrix, update, system_rhs, *block_preconditioner);
+        }
+      catch (const SolverControl::NoConvergence &)
+        {
+          if (!(control.last_value() <= 1e-4 * r0))
+            throw std::runtime_error(
+              "GMRES (AMG block preconditioner) reduced the residual only "
+              "by " +
+              std::to_string(control.last_value() / r0) + " in " +
+              std::to_string(control.last_step()) + " iterations");
+        }
+      constraints.distribute(update);
+      return std::max(1u, control.last_step());
+    }
+
+    template <int dim>
+    unsigned int
     CahnHilliard<dim>::solve_linear(Vector &update)
     {
+      if (block_preconditioner)
+        return solve_linear_iterative(update);
       if (!direct_solver_cache)
         {
           direct_solver_cache      = std::make_shared<DirectSolverCache>();
@@ -389,6 +425,29 @@ namespace livebridge
           du.add(-1.0, older_owned);
           u.add(dt / dt_old, du);
           solution = u;
+        }
+      if (block_preconditioner)
+        {
+          typename BlockPreconditioner<dim>::Coefficients k;
+          k.a0              = time_coefficient(dt);
+          k.mobility        = settings.mobility;
+          k.tissue_mobility = settings.tissue_mobility;
+          k.kappa           = settings.kappa;
+          k.c_alpha         = settings.c_alpha;
+          k.c_beta          = settings.c_beta;
+          const SplitEnergy e(settings);
+          k.bulk_curvature = [e](const double phi) {
+            return e.implicit_second(phi);
+          };
+          const double friction =
+            settings.contact_line_mobility > 0
+              ? 1.0 / (settings.contact_line_mobility * dt)
+              : 0.0;
+          if (settings.wetting || friction > 0)
+            k.wall_curvature = [e, friction](const double phi) {
+              return e.wall_implicit_second(phi) + friction;
+            };
+          block_preconditioner->update(k, old_solution);
         }
       const double scale = settings.c_beta - settings.c_alpha;
       const FEValuesExtractors::Scalar phi_x(0);

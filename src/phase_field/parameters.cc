@@ -81,8 +81,12 @@ namespace livebridge
         linear_solver,
         "Linear solver of the Newton steps: 'direct' (Trilinos Amesos KLU, "
         "gathers the matrix on rank 0; fastest for 2D) or 'mumps' (Amesos "
-        "MUMPS, distributed factorisation; for 3D and many ranks).",
-        Patterns::Selection("direct|mumps"));
+        "MUMPS, distributed factorisation) or 'amg' (GMRES, relative "
+        "reduction 1e-8, with a block preconditioner of scalar Trilinos ML "
+        "V-cycles on the mass and a factorised Schur complement; memory and "
+        "time grow about linearly with the DoFs: for 3D and many ranks, "
+        "docs/numerics.md).",
+        Patterns::Selection("direct|mumps|amg"));
       prm.add_parameter(
         "Reuse factorisation",
         reuse_factorisation,

@@ -12,6 +12,8 @@
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
 
+#include <livebridge/phase_field/block_preconditioner.h>
+
 #include <array>
 #include <functional>
 #include <memory>
@@ -65,7 +67,9 @@ namespace livebridge
       bool convex_splitting = false;
       /** true: variable-step BDF2 for d phi/dt (fully implicit f'), backward
        *  Euler on the first step; needs convex_splitting = false. */
-      bool        bdf2          = false;
+      bool bdf2 = false;
+      /** "direct" (KLU), "mumps" or "amg" (GMRES with the AMG block
+       *  preconditioner, BlockPreconditioner). */
       std::string linear_solver = "direct";
       /** Keep the LU factors of an earlier Jacobian and solve by GMRES
        *  preconditioned with them; refactorise when GMRES slows down. */
@@ -339,6 +343,22 @@ namespace livebridge
        *  factorisation once per mesh (cahn_hilliard_step.cc). */
       struct DirectSolverCache;
       std::shared_ptr<DirectSolverCache> direct_solver_cache;
+      /** Linear solver "amg": the block preconditioner (set up per mesh,
+       *  updated per step). */
+      std::unique_ptr<BlockPreconditioner<dim>> block_preconditioner;
+      /** Iteration limit of GMRES with the block preconditioner. */
+      static constexpr unsigned int linear_max_iterations = 200;
+      /** GMRES with block_preconditioner; returns the iterations. */
+      unsigned int
+      solve_linear_iterative(Vector &update);
+      /** a0 of d phi/dt = a0 phi^{n+1} + a1 phi^n + a2 phi^{n-1} for the
+       *  current step (backward Euler or BDF2 with ratio bdf2_ratio). */
+      double
+      time_coefficient(double dt) const
+      {
+        const double om = bdf2_ratio;
+        return om > 0 ? (1 + 2 * om) / ((1 + om) * dt) : 1 / dt;
+      }
     };
   } // namespace phase_field
 } // namespace livebridge
