@@ -24,8 +24,9 @@ namespace livebridge
                       Patterns::Double(0.0, 1.0e4));
     prm.add_parameter("Mesh spacing",
                       mesh_spacing,
-                      "[µm] Node spacing dr of the radial film mesh; the "
-                      "film step is dr / v_s.",
+                      "[µm] Node spacing dr of the radial film mesh (the "
+                      "film step is dr / v_s) and cell size dx of the planar "
+                      "film grid of 3D scenes (step dx / (2 v_s)).",
                       Patterns::Double(0.01, 100.0));
     prm.add_parameter(
       "Receding foot",
@@ -38,6 +39,17 @@ namespace livebridge
       "the film takes exactly 2 pi r_c h v_s, the cylinder model's loss term, "
       "and the freed plate area starts bare).",
       Patterns::Selection("leaves film|retracts"));
+    prm.add_parameter(
+      "Plate film",
+      plate_film,
+      "Film model of 3D scenes: 'planar' (the 2-D film density rho(x, y) on "
+      "a Cartesian grid of cell size Mesh spacing covering each plate, "
+      "rooted along the edge of a foot of any shape, which is the trace "
+      "phi > 1/2 of the bridge on the plate; docs/model.md §3.3) or "
+      "'radial' (the 1-D radial film about the z axis rooted at the "
+      "contact radius: a round foot centred on the axis). Axisymmetric and "
+      "2-D Cartesian scenes always use the radial film.",
+      Patterns::Selection("planar|radial"));
     prm.add_parameter("Active",
                       active,
                       "Phase-field level: a spreading film on every plate "

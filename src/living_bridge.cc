@@ -1,5 +1,6 @@
 #include <deal.II/base/numbers.h>
 #include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q1.h>
 
 #include <livebridge/living_bridge.h>
 
@@ -49,6 +50,7 @@ namespace livebridge
       , flow_on(p.model.flow == "darcy" &&
                 (p.biology.growth || p.film.active || p.flow.korteweg ||
                  p.geometry.plate_separation_speed > 0))
+      , planar_film(dim == 3 && p.film.plate_film == "planar")
       , separation_speed(p.geometry.plate_separation_speed)
       , initial_gap(initial_gap)
       , current_gap(initial_gap)
@@ -87,14 +89,17 @@ namespace livebridge
     while (t1() < t * (1 - 1e-12))
       {
         t0             = t1();
-        inflow0        = film.root_inflow();
-        volume0        = film.volume();
-        grown0         = film.grown();
-        front0         = film.front_radius();
-        const double v = bio.spreading_velocity_at(film.time());
+        inflow0        = root_inflow();
+        volume0        = volume();
+        grown0         = grown();
+        front0         = front_radius();
+        const double v = bio.spreading_velocity_at(time());
         if (!(v > 0))
           throw std::runtime_error("film: the spreading velocity must be > 0");
-        film.advance_to(film.time() + dr / v, r_root);
+        if (radial)
+          radial->advance_to(radial->time() + dr / v, r_root);
+        else
+          planar->advance_to(planar->time() + planar->step_duration(), foot);
       }
   }
 
@@ -116,7 +121,8 @@ namespace livebridge
   LivingBridge<dim>::add_film_sink(const unsigned int   plate,
                                    const double         contact_radius,
                                    const double         rate,
-                                   std::vector<double> &source) const
+                                   std::vector<double> &source,
+                                   const PlateFilm     *plate_film) const
   {
     if (rate == 0)
       return;
@@ -149,12 +155,17 @@ namespace livebridge
               const double      d = std::abs(x[dim - 1] - z_pl);
               if (d >= h)
                 continue;
-              const double r = radial_coordinate(x);
+              // distance outside the foot's edge: r - r_c, or the plate
+              // film's signed distance to its foot
+              const double outside =
+                plate_film
+                  ? plate_film->signed_distance_at(x[0], x[dim == 3 ? 1 : 0])
+                  : radial_coordinate(x) - contact_radius;
               // contact_radius < 0: anywhere along the plate
               const double in_r =
                 contact_radius < 0
                   ? 1.0
-                  : std::clamp((r - (contact_radius - 2 * h)) / h, 0.0, 1.0);
+                  : std::clamp((outside + 2 * h) / h, 0.0, 1.0);
               const double w =
                 std::clamp(phi[k], 0.0, 1.0) * (1 - d / h) * in_r;
               band[first + k] = w;
@@ -174,6 +185,116 @@ namespace livebridge
                                std::to_string(plate) + " to feed the film");
     for (std::size_t k = 0; k < source.size(); ++k)
       source[k] -= rate * band[k] / total;
+  }
+
+  template <int dim>
+  double
+  LivingBridge<dim>::plate_extent() const
+  {
+    double r = 0;
+    for (const auto &cell : ch.get_triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (const auto f : cell->face_indices())
+          if (cell->face(f)->at_boundary() &&
+              (cell->face(f)->boundary_id() ==
+                 phase_field::boundary::bottom_plate ||
+               cell->face(f)->boundary_id() ==
+                 phase_field::boundary::top_plate))
+            for (const auto v : cell->face(f)->vertex_indices())
+              r = std::max(r, radial_coordinate(cell->face(f)->vertex(v)));
+    return Utilities::MPI::max(r, ch.communicator());
+  }
+
+  template <int dim>
+  PlateFilm::Foot
+  LivingBridge<dim>::sample_foot(const unsigned int plate,
+                                 const unsigned int n,
+                                 const double       dx) const
+  {
+    PlateFilm::Foot foot(std::size_t(n) * n, 0);
+    if constexpr (dim == 3)
+      {
+        const types::boundary_id id = plate == 0
+                                        ? phase_field::boundary::bottom_plate
+                                        : phase_field::boundary::top_plate;
+        const double             L  = 0.5 * n * dx;
+        // only the window of the grid that the plate mesh covers
+        const double       E  = plate_extent();
+        const unsigned int lo = std::max(0.0, std::floor((L - E) / dx) - 1);
+        const unsigned int hi =
+          std::min<double>(n, std::ceil((L + E) / dx) + 1);
+        const unsigned int  m = hi > lo ? hi - lo : 0;
+        std::vector<double> phi_max(std::size_t(m) * m, -1e300);
+        const auto         &dofs    = ch.get_dof_handler();
+        const auto         &fe      = dofs.get_fe();
+        const auto         &mapping = StaticMappingQ1<dim>::mapping;
+        Vector<double>      local(fe.dofs_per_cell);
+        for (const auto &cell : dofs.active_cell_iterators())
+          if (cell->is_locally_owned())
+            for (const auto f : cell->face_indices())
+              {
+                const auto face = cell->face(f);
+                if (!face->at_boundary() || face->boundary_id() != id)
+                  continue;
+                double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300, z = 0;
+                for (const auto v : face->vertex_indices())
+                  {
+                    const Point<dim> &p = face->vertex(v);
+                    x0                  = std::min(x0, p[0]);
+                    x1                  = std::max(x1, p[0]);
+                    y0                  = std::min(y0, p[1]);
+                    y1                  = std::max(y1, p[1]);
+                    z += p[2] / face->n_vertices();
+                  }
+                const int i0 =
+                  std::max<int>(lo, std::ceil((x0 + L) / dx - 0.5));
+                const int i1 =
+                  std::min<int>(hi - 1, std::floor((x1 + L) / dx - 0.5));
+                const int j0 =
+                  std::max<int>(lo, std::ceil((y0 + L) / dx - 0.5));
+                const int j1 =
+                  std::min<int>(hi - 1, std::floor((y1 + L) / dx - 0.5));
+                if (i0 > i1 || j0 > j1)
+                  continue;
+                cell->get_dof_values(ch.current_solution(), local);
+                for (int j = j0; j <= j1; ++j)
+                  for (int i = i0; i <= i1; ++i)
+                    {
+                      const Point<dim> p((i + 0.5) * dx - L,
+                                         (j + 0.5) * dx - L,
+                                         z);
+                      Point<dim>       u;
+                      try
+                        {
+                          u = mapping.transform_real_to_unit_cell(cell, p);
+                        }
+                      catch (
+                        const typename Mapping<dim>::ExcTransformationFailed &)
+                        {
+                          continue;
+                        }
+                      if (!GeometryInfo<dim>::is_inside_unit_cell(u, 1e-9))
+                        continue;
+                      double phi = 0;
+                      for (unsigned int k = 0; k < fe.dofs_per_cell; ++k)
+                        if (fe.system_to_component_index(k).first == 0)
+                          phi += local[k] * fe.shape_value(k, u);
+                      double &w = phi_max[(i - lo) + std::size_t(m) * (j - lo)];
+                      w         = std::max(w, phi);
+                    }
+              }
+        Utilities::MPI::max(phi_max, ch.communicator(), phi_max);
+        for (unsigned int j = 0; j < m; ++j)
+          for (unsigned int i = 0; i < m; ++i)
+            foot[(i + lo) + std::size_t(n) * (j + lo)] =
+              phi_max[i + std::size_t(m) * j] > 0.5 ? 1 : 0;
+      }
+    else
+      {
+        (void)plate;
+        (void)dx;
+      }
+    return foot;
   }
 
   template <int dim>
@@ -259,9 +380,27 @@ namespace livebridge
         const auto                                &bio  = parameters.biology;
         const double                               v_max =
           std::max(bio.spreading_velocity, bio.early_spreading_velocity);
+        const double dx = parameters.film.mesh_spacing;
+        // 3D plate film: the grid covers the plate mesh and as far as the
+        // film can go by the end time, like RadialFilm's r_max
+        const double half_width =
+          planar_film
+            ? plate_extent() + v_max * (parameters.time.end_time - t) + 20 * dx
+            : 0.0;
         for (unsigned int plate = 0; plate < 2; ++plate)
           {
-            if (!feet[plate] || *feet[plate] <= 0)
+            PlateFilm::Foot foot;
+            bool            has_foot = feet[plate] && *feet[plate] > 0;
+            if (planar_film)
+              {
+                const unsigned int n =
+                  films[plate] ? films[plate]->planar->n_cells_per_side()
+                               : PlateFilm::cells_per_side(half_width, dx);
+                foot = sample_foot(plate, n, dx);
+                has_foot =
+                  std::find(foot.begin(), foot.end(), char(1)) != foot.end();
+              }
+            if (!has_foot)
               {
                 // no foot: nothing feeds the film any more. The bulk still
                 // owes the rest of the film's last step; take it from the
@@ -270,8 +409,7 @@ namespace livebridge
                   {
                     auto        &f = *films[plate];
                     const double owed =
-                      f.film.root_inflow() -
-                      f.at(t, f.inflow0, f.film.root_inflow());
+                      f.root_inflow() - f.at(t, f.inflow0, f.root_inflow());
                     add_film_sink(plate, -1.0, owed / dt, source);
                     f.t0 = f.t1();
                   }
@@ -279,24 +417,33 @@ namespace livebridge
               }
             if (!films[plate])
               {
-                films[plate].emplace(FilmTrack{RadialFilm(
-                  bio,
-                  parameters.film,
-                  *feet[plate],
-                  *feet[plate] + v_max * (parameters.time.end_time - t) +
-                    20 * parameters.film.mesh_spacing)});
+                FilmTrack track;
+                if (planar_film)
+                  track.planar.emplace(bio, parameters.film, half_width, foot);
+                else
+                  track.radial.emplace(bio,
+                                       parameters.film,
+                                       *feet[plate],
+                                       *feet[plate] +
+                                         v_max *
+                                           (parameters.time.end_time - t) +
+                                         20 * dx);
+                films[plate].emplace(std::move(track));
                 auto &f   = *films[plate];
                 f.t_start = f.t0 = t;
-                f.front0         = f.film.front_radius();
+                f.front0         = f.front_radius();
               }
-            auto        &f      = *films[plate];
-            const double before = f.at(t, f.inflow0, f.film.root_inflow());
-            f.advance_past(t + dt,
-                           *feet[plate],
-                           bio,
-                           parameters.film.mesh_spacing);
-            const double after = f.at(t + dt, f.inflow0, f.film.root_inflow());
-            add_film_sink(plate, *feet[plate], (after - before) / dt, source);
+            auto &f = *films[plate];
+            if (planar_film)
+              f.foot = std::move(foot);
+            const double before = f.at(t, f.inflow0, f.root_inflow());
+            f.advance_past(t + dt, planar_film ? 0.0 : *feet[plate], bio, dx);
+            const double after = f.at(t + dt, f.inflow0, f.root_inflow());
+            add_film_sink(plate,
+                          planar_film ? 0.0 : *feet[plate],
+                          (after - before) / dt,
+                          source,
+                          planar_film ? &*f.planar : nullptr);
           }
       }
 
@@ -359,7 +506,7 @@ namespace livebridge
     double v = grown_bulk;
     for (const auto &f : films)
       if (f)
-        v += f->at(accepted_time, f->grown0, f->film.grown());
+        v += f->at(accepted_time, f->grown0, f->grown());
     return v;
   }
 
@@ -370,7 +517,7 @@ namespace livebridge
     double v = 0;
     for (const auto &f : films)
       if (f)
-        v += f->at(accepted_time, f->volume0, f->film.volume());
+        v += f->at(accepted_time, f->volume0, f->volume());
     return v;
   }
 
@@ -381,7 +528,7 @@ namespace livebridge
     if (!films[plate])
       return {};
     const auto &f = *films[plate];
-    return f.at(accepted_time, f.front0, f.film.front_radius());
+    return f.at(accepted_time, f.front0, f.front_radius());
   }
 
   template class LivingBridge<2>;

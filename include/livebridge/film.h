@@ -15,12 +15,14 @@ namespace livebridge
   {
     /** Regularising diffusivity D_f [µm^2/h]. */
     double diffusivity = 0.0;
-    /** Spacing of the radial film mesh [µm]. */
+    /** Spacing of the radial film mesh and of the plate film grid [µm]. */
     double mesh_spacing = 2.0;
     /** Films on the plates at the phase-field level. */
     bool active = true;
     /** "leaves film" | "retracts": plate area a receding foot frees. */
     std::string receding_foot = "leaves film";
+    /** 3D scenes: "planar" (PlateFilm) | "radial" (RadialFilm). */
+    std::string plate_film = "planar";
 
     void
     declare(dealii::ParameterHandler &prm);

@@ -6,6 +6,7 @@
 #include <livebridge/film.h>
 #include <livebridge/nutrient.h>
 #include <livebridge/phase_field/cahn_hilliard.h>
+#include <livebridge/plate_film.h>
 #include <livebridge/scene_parameters.h>
 
 #include <array>
@@ -24,9 +25,11 @@ namespace livebridge
    *  - solves the quasi-static nutrient c on phi^n and sets the growth
    *    Gamma = alpha phi c (Biology/Growth),
    *  - advances the film on each plate that carries a foot to t + dt with
-   *    its root at that plate's contact radius, and turns the volume the
-   *    film took from its root into the sink s_film, spread over a band of
-   *    thickness h at the plate inside the foot's edge (weight phi),
+   *    its root at that plate's contact radius (RadialFilm) or, in 3D, at
+   *    the foot phi > 1/2 sampled on the plate (PlateFilm), and turns the
+   *    volume the film took from its root into the sink s_film, spread over
+   *    a band of thickness h at the plate inside the foot's edge (weight
+   *    phi),
    *  - solves the Darcy pressure with div u = Gamma - s_film (Model/Flow),
    * and hands source Gamma - s_film and velocity u - w to the phase-field
    * step. int phi then changes by exactly dt int (Gamma - s_film), so the
@@ -87,18 +90,36 @@ namespace livebridge
     {
       return initial_gap + separation_speed * t;
     }
-    /** Sink density of one plate's film at the quadrature points. */
+    /**
+     * Sink density of one plate's film at the quadrature points: the band
+     * inside the foot's edge, given by the contact radius (radial film) or
+     * by the plate film's signed distance to the foot (@p plate_film).
+     */
     void
     add_film_sink(unsigned int         plate,
                   double               contact_radius,
                   double               rate,
-                  std::vector<double> &source) const;
+                  std::vector<double> &source,
+                  const PlateFilm     *plate_film = nullptr) const;
+    /**
+     * 3D: the foot on @p plate as the indicator phi > 1/2 at the centres of
+     * the cells of a plate film grid of @p n x @p n cells of side @p dx
+     * about the axis. Every rank samples the plate faces it owns; the
+     * result is the same on all ranks.
+     */
+    PlateFilm::Foot
+    sample_foot(unsigned int plate, unsigned int n, double dx) const;
+    /** Largest |(x, y)| of the plate vertices (all ranks). */
+    double
+    plate_extent() const;
 
     const SceneParameters          &parameters;
     phase_field::CahnHilliard<dim> &ch;
     const bool                      growth_on, film_on, flow_on;
-    const double                    separation_speed, initial_gap;
-    double                          current_gap;
+    /** 3D with Film/Plate film = planar: PlateFilm instead of RadialFilm. */
+    const bool   planar_film;
+    const double separation_speed, initial_gap;
+    double       current_gap;
 
     std::unique_ptr<NutrientSolver<dim>> nutrient;
     std::unique_ptr<DarcySolver<dim>>    darcy;
@@ -116,7 +137,12 @@ namespace livebridge
      */
     struct FilmTrack
     {
-      RadialFilm film;
+      /** One of the two: the radial film (axisymmetric, 2-D, or 3D with
+       *  Film/Plate film = radial) or the plate film (3D). */
+      std::optional<RadialFilm> radial;
+      std::optional<PlateFilm>  planar;
+      /** Plate film: the foot sampled for the current step. */
+      PlateFilm::Foot foot;
       /** Scene time at which this film's clock started [h]. */
       double t_start = 0;
       /** Scene time, inflow, volume, growth, front of the previous step. */
@@ -133,7 +159,33 @@ namespace livebridge
       double
       t1() const
       {
-        return t_start + film.time();
+        return t_start + time();
+      }
+      double
+      time() const
+      {
+        return radial ? radial->time() : planar->time();
+      }
+      double
+      root_inflow() const
+      {
+        return radial ? radial->root_inflow() : planar->root_inflow();
+      }
+      double
+      volume() const
+      {
+        return radial ? radial->volume() : planar->volume();
+      }
+      double
+      grown() const
+      {
+        return radial ? radial->grown() : planar->grown();
+      }
+      /** R_film: leading edge (radial), mean front radius (planar). */
+      double
+      front_radius() const
+      {
+        return radial ? radial->front_radius() : planar->front_radius();
       }
     };
     std::array<std::optional<FilmTrack>, 2> films, saved_films;

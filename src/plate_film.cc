@@ -1,0 +1,708 @@
+#include <deal.II/base/numbers.h>
+
+#include <livebridge/plate_film.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace livebridge
+{
+  namespace
+  {
+    constexpr double far_away = 1e20;
+
+    /**
+     * Squared distance transform of a sampled function in 1-D
+     * (Felzenszwalb & Huttenlocher 2012): d(q) = min_p (q - p)^2 + f(p),
+     * arg(q) the minimising p.
+     */
+    void
+    distance_1d(const std::vector<double> &f,
+                std::vector<double>       &d,
+                std::vector<int>          &arg,
+                std::vector<int>          &v,
+                std::vector<double>       &z)
+    {
+      const int n       = f.size();
+      int       k       = 0;
+      v[0]              = 0;
+      z[0]              = -far_away;
+      z[1]              = far_away;
+      auto intersection = [&](const int q, const int p) {
+        return ((f[q] + double(q) * q) - (f[p] + double(p) * p)) /
+               (2.0 * q - 2.0 * p);
+      };
+      for (int q = 1; q < n; ++q)
+        {
+          // |s| <= far_away / 2 < far_away: k never drops below 0
+          double s = intersection(q, v[k]);
+          while (s <= z[k])
+            s = intersection(q, v[--k]);
+          ++k;
+          v[k]     = q;
+          z[k]     = s;
+          z[k + 1] = far_away;
+        }
+      k = 0;
+      for (int q = 0; q < n; ++q)
+        {
+          while (z[k + 1] < q)
+            ++k;
+          const double dq = q - v[k];
+          d[q]            = dq * dq + f[v[k]];
+          arg[q]          = v[k];
+        }
+    }
+
+    /**
+     * Feature transform of an n x n grid: for every cell the index of the
+     * nearest cell (Euclidean, exact) with source[c] set; -1 if none.
+     */
+    std::vector<int>
+    nearest_source(const std::vector<char> &source, const unsigned int n)
+    {
+      const std::size_t   N = source.size();
+      std::vector<double> g(N);
+      std::vector<int>    row(N), nearest(N, -1);
+      if (std::find(source.begin(), source.end(), char(1)) == source.end())
+        return nearest;
+      std::vector<double> f(n), d(n), z(n + 1);
+      std::vector<int>    v(n), arg(n);
+      for (unsigned int i = 0; i < n; ++i) // columns: nearest source row
+        {
+          for (unsigned int j = 0; j < n; ++j)
+            f[j] = source[i + std::size_t(n) * j] ? 0.0 : far_away;
+          distance_1d(f, d, arg, v, z);
+          for (unsigned int j = 0; j < n; ++j)
+            {
+              g[i + std::size_t(n) * j]   = d[j];
+              row[i + std::size_t(n) * j] = arg[j];
+            }
+        }
+      for (unsigned int j = 0; j < n; ++j) // rows: nearest column
+        {
+          for (unsigned int i = 0; i < n; ++i)
+            f[i] = g[i + std::size_t(n) * j];
+          distance_1d(f, d, arg, v, z);
+          for (unsigned int i = 0; i < n; ++i)
+            nearest[i + std::size_t(n) * j] =
+              arg[i] + n * row[arg[i] + std::size_t(n) * j];
+        }
+      return nearest;
+    }
+
+    /** Monotonised-central limited slope. */
+    double
+    mc_slope(const double minus, const double plus)
+    {
+      if (minus * plus <= 0)
+        return 0.0;
+      const double s = minus > 0 ? 1.0 : -1.0;
+      return s * std::min({0.5 * std::abs(minus + plus),
+                           2 * std::abs(minus),
+                           2 * std::abs(plus)});
+    }
+  } // namespace
+
+  PlateFilm::PlateFilm(const BiologyParameters &biology,
+                       const FilmParameters    &parameters,
+                       const double             half_width,
+                       const Foot              &initial_foot)
+      : biology(biology)
+      , parameters(parameters)
+      , dx(parameters.mesh_spacing)
+  {
+    n                   = cells_per_side(half_width, dx);
+    L                   = 0.5 * n * dx;
+    const std::size_t N = std::size_t(n) * n;
+    if (initial_foot.size() != N)
+      throw std::invalid_argument("PlateFilm: foot of the wrong size");
+    rho.assign(N, 0.0);
+    dist.assign(N, float(far_away));
+    reach.assign(N, std::numeric_limits<float>::max());
+    ex_face.assign(std::size_t(n + 1) * n, 0.0f);
+    ey_face.assign(std::size_t(n + 1) * n, 0.0f);
+    foot.assign(N, 0);
+    set_root(initial_foot);
+    update_geometry(); // even if the foot is empty
+    inflow  = 0;       // the initial foot is not film
+    initial = volume();
+  }
+
+  unsigned int
+  PlateFilm::cells_per_side(const double half_width, const double dx)
+  {
+    if (!(half_width > 4 * dx))
+      throw std::invalid_argument("PlateFilm: the grid must be wider than "
+                                  "8 cells");
+    return 2 * static_cast<unsigned int>(std::ceil(half_width / dx - 1e-9));
+  }
+
+  namespace
+  {
+    PlateFilm::Foot
+    sample(const unsigned int                         n,
+           const double                               dx,
+           const std::function<bool(double, double)> &inside)
+    {
+      const double    L = 0.5 * n * dx;
+      PlateFilm::Foot f(std::size_t(n) * n, 0);
+      for (unsigned int j = 0; j < n; ++j)
+        for (unsigned int i = 0; i < n; ++i)
+          f[i + std::size_t(n) * j] =
+            inside((i + 0.5) * dx - L, (j + 0.5) * dx - L) ? 1 : 0;
+      return f;
+    }
+  } // namespace
+
+  PlateFilm::PlateFilm(const BiologyParameters                   &biology,
+                       const FilmParameters                      &parameters,
+                       const double                               half_width,
+                       const std::function<bool(double, double)> &inside)
+      : PlateFilm(biology,
+                  parameters,
+                  half_width,
+                  sample(cells_per_side(half_width, parameters.mesh_spacing),
+                         parameters.mesh_spacing,
+                         inside))
+  {
+  }
+
+  PlateFilm::Foot
+  PlateFilm::sample_foot(
+    const std::function<bool(double, double)> &inside) const
+  {
+    return sample(n, dx, inside);
+  }
+
+  std::size_t
+  PlateFilm::foot_cells() const
+  {
+    return std::count(foot.begin(), foot.end(), char(1));
+  }
+
+  double
+  PlateFilm::volume() const
+  {
+    double v = 0;
+    for (unsigned int j = j0; j < j1; ++j)
+      for (unsigned int i = i0; i < i1; ++i)
+        {
+          const std::size_t c = i + std::size_t(n) * j;
+          if (!foot[c])
+            v += rho[c];
+        }
+    return biology.film_thickness * dx * dx * v;
+  }
+
+  void
+  PlateFilm::update_geometry()
+  {
+    const std::size_t N  = rho.size();
+    const int         nn = n;
+    // The foot's edge as a smooth curve: the edge cells (foot cells with a
+    // bare neighbour) carry the outward normal of the foot indicator
+    // smoothed by a Gaussian (sigma 1.5 cells) and the point where the
+    // smoothed indicator is 1/2. Distances and rays are taken to these
+    // points, not to the cell centres: a staircase of centres sends the
+    // film out in parallel strips from its flat steps and fans from its
+    // corners, and overestimates the edge's length by up to sqrt 2.
+    std::vector<char> edge(N, 0);
+    for (int j = 0; j < nn; ++j)
+      for (int i = 0; i < nn; ++i)
+        {
+          const std::size_t c = i + std::size_t(n) * j;
+          if (!foot[c])
+            continue;
+          for (const auto &o : {std::array<int, 2>{{1, 0}},
+                                std::array<int, 2>{{-1, 0}},
+                                std::array<int, 2>{{0, 1}},
+                                std::array<int, 2>{{0, -1}}})
+            {
+              const int a = i + o[0], b = j + o[1];
+              if (a >= 0 && b >= 0 && a < nn && b < nn &&
+                  !foot[a + std::size_t(n) * b])
+                edge[c] = 1;
+            }
+        }
+    const std::vector<int> nearest = nearest_source(edge, n);
+    if (nearest[0] < 0)
+      {
+        // no foot: no rays, no reach
+        std::fill(dist.begin(), dist.end(), float(far_away));
+        std::fill(ex_face.begin(), ex_face.end(), 0.0f);
+        std::fill(ey_face.begin(), ey_face.end(), 0.0f);
+      }
+    else
+      {
+        std::vector<int>                   id(N, -1);
+        std::vector<std::array<double, 4>> points; // q_x, q_y, n_x, n_y
+        std::vector<double>                lengths;
+        const int                          r      = 3;
+        const double                       sigma2 = 1.5 * 1.5;
+        for (int j = 0; j < nn; ++j)
+          for (int i = 0; i < nn; ++i)
+            {
+              const std::size_t c = i + std::size_t(n) * j;
+              if (!edge[c])
+                continue;
+              double S = 0, gx = 0, gy = 0, Z = 0;
+              for (int b = -r; b <= r; ++b)
+                for (int a = -r; a <= r; ++a)
+                  {
+                    const double G = std::exp(-(a * a + b * b) / (2 * sigma2));
+                    Z += G;
+                    const int ia = i + a, jb = j + b;
+                    if (ia < 0 || jb < 0 || ia >= nn || jb >= nn ||
+                        !foot[ia + std::size_t(n) * jb])
+                      continue;
+                    S += G;
+                    gx += a / sigma2 * G;
+                    gy += b / sigma2 * G;
+                  }
+              S /= Z;
+              gx /= Z;
+              gy /= Z;
+              const double g = std::hypot(gx, gy);
+              const auto   x = cell_centre(i, j);
+              // outward normal -grad S / |grad S|
+              const double ux = g > 1e-12 ? -gx / g : 0.0;
+              const double uy = g > 1e-12 ? -gy / g : 0.0;
+              const double shift =
+                g > 1e-12 ? std::clamp((S - 0.5) / g, -1.5, 1.5) : 0.0;
+              // length of edge this point stands for: its bare faces
+              // projected on the normal
+              double ds = 0;
+              if (i + 1 >= nn || !foot[c + 1])
+                ds += std::abs(ux);
+              if (i == 0 || !foot[c - 1])
+                ds += std::abs(ux);
+              if (j + 1 >= nn || !foot[c + n])
+                ds += std::abs(uy);
+              if (j == 0 || !foot[c - n])
+                ds += std::abs(uy);
+              id[c] = points.size();
+              points.push_back(
+                {{x[0] + shift * dx * ux, x[1] + shift * dx * uy, ux, uy}});
+              lengths.push_back(ds * dx);
+            }
+        // Ray directions: the field E(x) = sum_p ds_p (x - q_p) / |x - q_p|^2
+        // of the edge as a uniform line charge (the gradient of a
+        // logarithmic potential). It is exactly radial outside a round foot,
+        // smooth, and its field lines fill the whole plate: rays along
+        // grad d of a polygonal or staircase foot leave its flat sides as
+        // parallel strips that keep density 1 and leave the fans from its
+        // corners empty (a corner emits no flux). Evaluated exactly near the
+        // foot and interpolated from every 4th cell further out.
+        auto field = [&](const double x, const double y) {
+          double Ex = 0, Ey = 0;
+          for (std::size_t k = 0; k < points.size(); ++k)
+            {
+              const double rx = x - points[k][0], ry = y - points[k][1];
+              const double r2 = std::max(rx * rx + ry * ry, 1e-6 * dx * dx);
+              Ex += lengths[k] * rx / r2;
+              Ey += lengths[k] * ry / r2;
+            }
+          const double l = std::hypot(Ex, Ey);
+          return l > 0 ? std::array<double, 2>{{Ex / l, Ey / l}}
+                       : std::array<double, 2>{{0.0, 0.0}};
+        };
+        const int                          K  = 4;
+        const int                          nc = (nn - 1) / K + 2;
+        std::vector<std::array<double, 2>> coarse(std::size_t(nc) * nc);
+        auto node = [&](const int a) { return std::min(a * K, nn - 1); };
+        for (int b = 0; b < nc; ++b)
+          for (int a = 0; a < nc; ++a)
+            {
+              const auto x                    = cell_centre(node(a), node(b));
+              coarse[a + std::size_t(nc) * b] = field(x[0], x[1]);
+            }
+        std::vector<float> ex_cell(N), ey_cell(N);
+        for (int j = 0; j < nn; ++j)
+          for (int i = 0; i < nn; ++i)
+            {
+              const std::size_t c = i + std::size_t(n) * j;
+              // the nearest edge point among the edge cells about the
+              // nearest edge cell
+              const int  p = nearest[c], pi = p % nn, pj = p / nn;
+              const auto x    = cell_centre(i, j);
+              double     best = far_away;
+              int        q    = -1;
+              for (int b = std::max(0, pj - 2); b <= std::min(nn - 1, pj + 2);
+                   ++b)
+                for (int a = std::max(0, pi - 2); a <= std::min(nn - 1, pi + 2);
+                     ++a)
+                  {
+                    const int k = id[a + std::size_t(n) * b];
+                    if (k < 0)
+                      continue;
+                    const double d2 = std::pow(x[0] - points[k][0], 2) +
+                                      std::pow(x[1] - points[k][1], 2);
+                    if (d2 < best)
+                      {
+                        best = d2;
+                        q    = k;
+                      }
+                  }
+              const auto  &e = points[q];
+              const double d = std::sqrt(best);
+              dist[c]        = foot[c] ? -d : d;
+              // Huygens: the front from this foot reaches the cell after a
+              // further travel of max(d, 0)
+              reach[c] =
+                std::min<float>(reach[c], (foot[c] ? 0.0 : d) + travel);
+              // ray: the edge's normal under the foot and up to one cell
+              // out, blending into the field E over the next two cells
+              std::array<double, 2> E;
+              if (d < 8 * K * dx)
+                E = field(x[0], x[1]);
+              else
+                {
+                  const int    a = std::min(i / K, nc - 2);
+                  const int    b = std::min(j / K, nc - 2);
+                  const double sa =
+                    std::clamp(double(i - node(a)) /
+                                 std::max(1, node(a + 1) - node(a)),
+                               0.0,
+                               1.0);
+                  const double sb =
+                    std::clamp(double(j - node(b)) /
+                                 std::max(1, node(b + 1) - node(b)),
+                               0.0,
+                               1.0);
+                  for (unsigned int k = 0; k < 2; ++k)
+                    E[k] = (1 - sa) * (1 - sb) * coarse[a + nc * b][k] +
+                           sa * (1 - sb) * coarse[a + 1 + nc * b][k] +
+                           (1 - sa) * sb * coarse[a + nc * (b + 1)][k] +
+                           sa * sb * coarse[a + 1 + nc * (b + 1)][k];
+                }
+              const double w =
+                foot[c] ? 0.0 : std::clamp((d - dx) / (2 * dx), 0.0, 1.0);
+              const double vx = (1 - w) * e[2] + w * E[0];
+              const double vy = (1 - w) * e[3] + w * E[1];
+              const double l  = std::hypot(vx, vy);
+              ex_cell[c]      = l > 1e-12 ? vx / l : e[2];
+              ey_cell[c]      = l > 1e-12 ? vy / l : e[3];
+            }
+        // normal components on the faces of the mean of the two cells' rays
+        auto unit = [](const double normal, const double transverse) {
+          const double g = std::hypot(normal, transverse);
+          return g > 1e-6 ? float(normal / g) : 0.0f;
+        };
+        for (int j = 0; j < nn; ++j)
+          for (int i = 1; i < nn; ++i) // face between (i-1, j) and (i, j)
+            {
+              const std::size_t a = (i - 1) + std::size_t(n) * j, b = a + 1;
+              ex_face[i + std::size_t(n + 1) * j] =
+                unit(ex_cell[a] + ex_cell[b], ey_cell[a] + ey_cell[b]);
+            }
+        for (int j = 1; j < nn; ++j) // face between (i, j-1) and (i, j)
+          for (int i = 0; i < nn; ++i)
+            {
+              const std::size_t a = i + std::size_t(n) * (j - 1), b = a + n;
+              ey_face[i + std::size_t(n) * j] =
+                unit(ey_cell[a] + ey_cell[b], ex_cell[a] + ex_cell[b]);
+            }
+      }
+    // the cells that may change: all reached ones and a margin
+    unsigned int a0 = n, a1 = 0, b0 = n, b1 = 0;
+    for (unsigned int j = 0; j < n; ++j)
+      for (unsigned int i = 0; i < n; ++i)
+        if (reached(i + std::size_t(n) * j) || rho[i + std::size_t(n) * j] != 0)
+          {
+            a0 = std::min(a0, i);
+            a1 = std::max(a1, i + 1);
+            b0 = std::min(b0, j);
+            b1 = std::max(b1, j + 1);
+          }
+    if (a1 == 0)
+      a0 = b0 = a1 = b1 = n / 2;
+    i0 = a0 >= 2 ? a0 - 2 : 0;
+    j0 = b0 >= 2 ? b0 - 2 : 0;
+    i1 = std::min(n, a1 + 2);
+    j1 = std::min(n, b1 + 2);
+  }
+
+  void
+  PlateFilm::set_root(const Foot &new_foot)
+  {
+    if (new_foot.size() != foot.size())
+      throw std::invalid_argument("PlateFilm: foot of the wrong size");
+    const double w       = biology.film_thickness * dx * dx;
+    const bool   retract = parameters.receding_foot == "retracts";
+    bool         changed = false;
+    for (std::size_t c = 0; c < foot.size(); ++c)
+      {
+        const bool now = new_foot[c] != 0;
+        if (bool(foot[c]) == now)
+          continue;
+        changed = true;
+        if (now)
+          {
+            // the foot covers film: its volume goes to the bridge
+            inflow -= w * rho[c];
+            rho[c] = 1.0;
+          }
+        else
+          {
+            // freed plate: film of density 1 from the bridge, or bare
+            inflow += retract ? 0.0 : w;
+            rho[c] = retract ? 0.0 : 1.0;
+          }
+        foot[c] = now ? 1 : 0;
+      }
+    if (changed)
+      update_geometry();
+  }
+
+  double
+  PlateFilm::step_duration() const
+  {
+    const double v = biology.spreading_velocity_at(t_film);
+    // Courant numbers C_x + C_y <= 1/2: the MC-limited outflow through two
+    // faces, at most 2 C rho each, cannot empty a cell
+    return v > 0 ? dx / (2 * std::sqrt(2.0) * v) : 0.0;
+  }
+
+  void
+  PlateFilm::step(const double dt)
+  {
+    const double v     = biology.spreading_velocity_at(t_film);
+    const double w     = biology.film_thickness * dx * dx;
+    const double alpha = biology.growth_rate();
+    travel += v * dt;
+    // the front may cross the outermost margin cells: widen the active box
+    i0 = i0 > 0 ? i0 - 1 : 0;
+    j0 = j0 > 0 ? j0 - 1 : 0;
+    i1 = std::min(n, i1 + 1);
+    j1 = std::min(n, j1 + 1);
+    if (i0 < 2 || j0 < 2 || i1 + 2 > n || j1 + 2 > n)
+      for (unsigned int j = j0; j < j1; ++j)
+        for (unsigned int i = i0; i < i1; ++i)
+          if ((i < 3 || j < 3 || i + 3 >= n || j + 3 >= n) &&
+              !foot[i + std::size_t(n) * j] && reached(i + std::size_t(n) * j))
+            throw std::runtime_error("PlateFilm: the film reached the end of "
+                                     "its grid");
+    const unsigned int  bw = i1 - i0, bh = j1 - j0;
+    std::vector<double> change(std::size_t(bw) * bh, 0.0);
+    auto local = [&](unsigned int i, unsigned int j) -> double & {
+      return change[(i - i0) + std::size_t(bw) * (j - j0)];
+    };
+    auto value = [&](int i, int j) {
+      if (i < 0 || j < 0 || i >= int(n) || j >= int(n))
+        return 0.0;
+      return rho[i + std::size_t(n) * j];
+    };
+    double root_flux = 0; // volume out of the foot / (h dx dt)
+    // One face between cells a = (ia, ja) and b = a + (di, dj) with unit
+    // normal component e (> 0: from a to b): upwind, MC-limited, and zero
+    // unless both cells have been reached.
+    auto face = [&](const unsigned int ia,
+                    const unsigned int ja,
+                    const int          di,
+                    const int          dj,
+                    const double       e) {
+      const std::size_t a = ia + std::size_t(n) * ja;
+      const std::size_t b = (ia + di) + std::size_t(n) * (ja + dj);
+      if ((foot[a] && foot[b]) || e == 0 || !reached(a) || !reached(b))
+        return;
+      const double u  = v * e;
+      const double C  = std::abs(u) * dt / dx;
+      const int    ib = ia + di, jb = ja + dj;
+      double       q;
+      if (u > 0)
+        q = rho[a] + 0.5 * (1 - C) *
+                       mc_slope(rho[a] - value(int(ia) - di, int(ja) - dj),
+                                rho[b] - rho[a]);
+      else
+        q = rho[b] +
+            0.5 * (1 - C) *
+              mc_slope(rho[b] - value(ib + di, jb + dj), rho[a] - rho[b]);
+      const double F = u * q * dt / dx; // density moved from a to b
+      if (foot[a])
+        root_flux += F;
+      else
+        local(ia, ja) -= F;
+      if (foot[b])
+        root_flux -= F;
+      else
+        local(ia + di, ja + dj) += F;
+    };
+    for (unsigned int j = j0; j < j1; ++j)
+      for (unsigned int i = i0; i + 1 < i1; ++i)
+        face(i, j, 1, 0, ex_face[(i + 1) + std::size_t(n + 1) * j]);
+    for (unsigned int j = j0; j + 1 < j1; ++j)
+      for (unsigned int i = i0; i < i1; ++i)
+        face(i, j, 0, 1, ey_face[i + std::size_t(n) * (j + 1)]);
+    // advection and exact logistic growth
+    const double e = std::exp(alpha * dt);
+    for (unsigned int j = j0; j < j1; ++j)
+      for (unsigned int i = i0; i < i1; ++i)
+        {
+          const std::size_t c = i + std::size_t(n) * j;
+          if (foot[c])
+            continue;
+          rho[c] += local(i, j);
+          const double old = rho[c];
+          if (old != 0)
+            {
+              rho[c] = old * e / (1.0 - old + old * e);
+              growth += w * (rho[c] - old);
+            }
+        }
+    inflow += w * root_flux;
+    // explicit conservative diffusion inside the reached region
+    if (parameters.diffusivity > 0)
+      {
+        const double       D = parameters.diffusivity;
+        const unsigned int m =
+          std::max(1u, unsigned(std::ceil(dt * D / (0.2 * dx * dx))));
+        const double c = dt / m * D / (dx * dx);
+        for (unsigned int s = 0; s < m; ++s)
+          {
+            std::fill(change.begin(), change.end(), 0.0);
+            double root  = 0;
+            auto   dface = [&](const std::size_t  a,
+                             const std::size_t  b,
+                             const unsigned int ia,
+                             const unsigned int ja,
+                             const unsigned int ib,
+                             const unsigned int jb) {
+              if ((foot[a] && foot[b]) || !reached(a) || !reached(b))
+                return;
+              const double F = c * (rho[a] - rho[b]);
+              if (foot[a])
+                root += F;
+              else
+                local(ia, ja) -= F;
+              if (foot[b])
+                root -= F;
+              else
+                local(ib, jb) += F;
+            };
+            for (unsigned int j = j0; j < j1; ++j)
+              for (unsigned int i = i0; i < i1; ++i)
+                {
+                  const std::size_t a = i + std::size_t(n) * j;
+                  if (i + 1 < i1)
+                    dface(a, a + 1, i, j, i + 1, j);
+                  if (j + 1 < j1)
+                    dface(a, a + n, i, j, i, j + 1);
+                }
+            for (unsigned int j = j0; j < j1; ++j)
+              for (unsigned int i = i0; i < i1; ++i)
+                if (!foot[i + std::size_t(n) * j])
+                  rho[i + std::size_t(n) * j] += local(i, j);
+            inflow += w * root;
+          }
+      }
+    t_film += dt;
+    ++n_steps;
+  }
+
+  void
+  PlateFilm::advance_to(const double t, const Foot &new_foot)
+  {
+    set_root(new_foot);
+    for (;;)
+      {
+        const double dt = step_duration();
+        if (!(dt > 0))
+          {
+            t_film = std::max(t_film, t);
+            return;
+          }
+        if (t_film + dt > t * (1 + 1e-12))
+          return;
+        step(dt);
+      }
+  }
+
+  double
+  PlateFilm::covered_area() const
+  {
+    std::size_t count = 0;
+    for (unsigned int j = j0; j < j1; ++j)
+      for (unsigned int i = i0; i < i1; ++i)
+        {
+          const std::size_t c = i + std::size_t(n) * j;
+          if (foot[c] || rho[c] >= edge_density)
+            ++count;
+        }
+    return count * dx * dx;
+  }
+
+  double
+  PlateFilm::front_radius() const
+  {
+    return std::sqrt(covered_area() / dealii::numbers::PI);
+  }
+
+  double
+  PlateFilm::max_front_radius() const
+  {
+    double r = 0;
+    for (unsigned int j = j0; j < j1; ++j)
+      for (unsigned int i = i0; i < i1; ++i)
+        {
+          const std::size_t c = i + std::size_t(n) * j;
+          if (foot[c] || rho[c] >= edge_density)
+            {
+              const auto x = cell_centre(i, j);
+              r            = std::max(r, std::hypot(x[0], x[1]));
+            }
+        }
+    return r > 0 ? r + 0.5 * dx : 0.0;
+  }
+
+  double
+  PlateFilm::density_at(const double x, const double y) const
+  {
+    const double fx = (x + L) / dx - 0.5, fy = (y + L) / dx - 0.5;
+    const int    i = std::clamp(int(std::floor(fx)), 0, int(n) - 2);
+    const int    j = std::clamp(int(std::floor(fy)), 0, int(n) - 2);
+    const double s = std::clamp(fx - i, 0.0, 1.0),
+                 r = std::clamp(fy - j, 0.0, 1.0);
+    auto at        = [&](int a, int b) { return rho[a + std::size_t(n) * b]; };
+    return (1 - s) * (1 - r) * at(i, j) + s * (1 - r) * at(i + 1, j) +
+           (1 - s) * r * at(i, j + 1) + s * r * at(i + 1, j + 1);
+  }
+
+  double
+  PlateFilm::signed_distance_at(const double x, const double y) const
+  {
+    const int i = std::clamp(int(std::floor((x + L) / dx)), 0, int(n) - 1);
+    const int j = std::clamp(int(std::floor((y + L) / dx)), 0, int(n) - 1);
+    return dist[i + std::size_t(n) * j];
+  }
+
+  double
+  PlateFilm::front_along(const double x0,
+                         const double y0,
+                         const double ex,
+                         const double ey) const
+  {
+    const double ds    = 0.25 * dx;
+    double       found = 0, previous = density_at(x0, y0);
+    for (double s = ds; s < 3 * L; s += ds)
+      {
+        const double x = x0 + s * ex, y = y0 + s * ey;
+        if (std::abs(x) > L || std::abs(y) > L)
+          break;
+        const double r = density_at(x, y);
+        if (previous >= edge_density && r < edge_density)
+          found = s - ds + (previous - edge_density) / (previous - r) * ds;
+        previous = r;
+      }
+    return found;
+  }
+
+  double
+  PlateFilm::balance_error() const
+  {
+    const double V = volume();
+    return std::abs(V - initial - inflow - growth) / std::max(V, 1.0);
+  }
+} // namespace livebridge
