@@ -75,7 +75,7 @@ namespace livebridge
    * film does. A foot change costs a feature transform of the grid and
    * the field E (exact within 32 cells of the edge, interpolated from every
    * 4th cell beyond). Memory: about 21 bytes per cell (4 million cells for
-   * a film 2 mm across at dx = 2 µm). Units: µm, h.
+   * a film 4 mm across at dx = 2 µm). Units: µm, h.
    */
   class PlateFilm
   {
