@@ -108,3 +108,46 @@ TEST(LivingBridge, MovingPlatesConserveVolume)
   ASSERT_TRUE(out.final_shape.R1 && out.records.front().R1_um);
   EXPECT_LT(*out.final_shape.R1, *out.records.front().R1_um);
 }
+
+// The 3D living bridge with the planar film (PlateFilm) on both plates: a
+// cylinder at theta = 90 deg (no relaxation transient), 0.6 h on the coarse
+// mesh of bridge_3d.prm. The films' mean front radii advance at v_s, the
+// books close, and the films hold about what the feet gave them.
+TEST(LivingBridge, PlateFilm3DSpeedAndMassBalance)
+{
+  const auto out =
+    pf_test::run_scene("bridge_3d.prm",
+                       {"Film/Active=true",
+                        "Film/Plate film=planar",
+                        "Model/Flow=darcy",
+                        "Phase field/Mobility=1",
+                        "Phase field/Korteweg mobility=true",
+                        "Mechanics/Contact angle=90",
+                        "Initial condition/Shape=cylinder",
+                        "Time/End time=0.6",
+                        "Output/Interval=0.1",
+                        "Phase field/Time stepping/Maximum time step=0.05",
+                        "Phase field/Time stepping/Steady state change=0",
+                        "Phase field/Time stepping/Initial time step=1e-2",
+                        "Phase field/Time stepping/Tolerance=1e-2"},
+                       "plate_film_3d");
+  ASSERT_EQ(out.records.size(), 7u);
+  const double top =
+    slope(out, &livebridge::ObservableRecord::R_film_top_um, 0.2);
+  const double bottom =
+    slope(out, &livebridge::ObservableRecord::R_film_bottom_um, 0.2);
+  std::cout << "3D plate film: front speed top " << top << ", bottom " << bottom
+            << " um/h; mass balance " << out.result.max_mass_balance_error
+            << std::endl;
+  EXPECT_NEAR(top, v_s, 0.02 * v_s);
+  EXPECT_NEAR(bottom, v_s, 0.02 * v_s);
+  EXPECT_LT(out.result.max_mass_balance_error, 1e-6);
+  EXPECT_FALSE(out.result.ruptured);
+  const auto &last = out.records.back();
+  ASSERT_TRUE(last.V_film_um3 && last.r_contact_top_um);
+  // at least the feet's edge flux 2 x 2 pi r_c h v_s over 0.5 h (the
+  // receding feet add the plate they free)
+  const double Q = 2 * 2 * M_PI * *last.r_contact_top_um * h * v_s;
+  EXPECT_GT(*last.V_film_um3, 0.8 * Q * 0.5);
+  EXPECT_LT(*last.V_film_um3, 1.5 * Q * 0.6);
+}
