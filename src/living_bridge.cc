@@ -99,7 +99,12 @@ namespace livebridge
         if (radial)
           radial->advance_to(radial->time() + dr / v, r_root);
         else
-          planar->advance_to(planar->time() + planar->step_duration(), foot);
+          {
+            // keep where the film took its volume in its last step: the
+            // sink's pattern along the foot's edge
+            planar->clear_taken();
+            planar->advance_to(planar->time() + planar->step_duration(), foot);
+          }
       }
   }
 
@@ -140,6 +145,21 @@ namespace livebridge
     const bool          axi  = parameters.geometry.axisymmetric();
     std::vector<double> band(source.size(), 0.0);
     double              total = 0;
+    // plate film: weight the band by where the film took its volume in its
+    // last step, smoothed over 3h along the plate (the positive part: film
+    // a foot covers goes back to the bridge wherever it is)
+    std::vector<std::array<double, 3>> taken;
+    if (plate_film)
+      for (const auto &[c, volume] : plate_film->taken())
+        if (volume > 0)
+          {
+            const unsigned int n = plate_film->n_cells_per_side();
+            const auto         x = plate_film->cell_centre(c % n, c / n);
+            taken.push_back({{x[0], x[1], volume}});
+          }
+    std::vector<double> local_band(taken.empty() ? 0 : source.size(), 0.0);
+    double              local_total = 0;
+    const double        reach       = 3 * h;
     // band: within h of the plate, tapering over h inside the foot's edge,
     // weighted by the tissue fraction (only tissue leaves)
     for (const auto &cell : dofs.active_cell_iterators())
@@ -170,10 +190,29 @@ namespace livebridge
                 std::clamp(phi[k], 0.0, 1.0) * (1 - d / h) * in_r;
               band[first + k] = w;
               total += w * (axi ? x[0] : 1.0) * fv.JxW(k);
+              if (!taken.empty() && w > 0)
+                {
+                  double T = 0;
+                  for (const auto &p : taken)
+                    {
+                      const double r = std::hypot(x[0] - p[0], x[1] - p[1]);
+                      if (r < reach)
+                        T += p[2] * (1 - r / reach);
+                    }
+                  local_band[first + k] = w * T;
+                  local_total += w * T * fv.JxW(k);
+                }
             }
         }
     total = Utilities::MPI::sum(total, ch.communicator()) *
             (axi ? 2 * numbers::PI : 1.0);
+    if (!taken.empty() &&
+        (local_total = Utilities::MPI::sum(local_total, ch.communicator())) > 0)
+      {
+        for (std::size_t k = 0; k < source.size(); ++k)
+          source[k] -= rate * local_band[k] / local_total;
+        return;
+      }
     if (!(total > 0) && contact_radius >= 0)
       {
         // no tissue in the band: take it from the tissue near the plate

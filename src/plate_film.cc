@@ -127,7 +127,8 @@ namespace livebridge
     foot.assign(N, 0);
     set_root(initial_foot);
     update_geometry(); // even if the foot is empty
-    inflow  = 0;       // the initial foot is not film
+    inflow = 0;        // the initial foot is not film
+    taken_volume.clear();
     initial = volume();
   }
 
@@ -443,12 +444,15 @@ namespace livebridge
           {
             // the foot covers film: its volume goes to the bridge
             inflow -= w * rho[c];
+            taken_volume[c] -= w * rho[c];
             rho[c] = 1.0;
           }
         else
           {
             // freed plate: film of density 1 from the bridge, or bare
             inflow += retract ? 0.0 : w;
+            if (!retract)
+              taken_volume[c] += w;
             rho[c] = retract ? 0.0 : 1.0;
           }
         foot[c] = now ? 1 : 0;
@@ -522,11 +526,17 @@ namespace livebridge
               mc_slope(rho[b] - value(ib + di, jb + dj), rho[a] - rho[b]);
       const double F = u * q * dt / dx; // density moved from a to b
       if (foot[a])
-        root_flux += F;
+        {
+          root_flux += F;
+          taken_volume[a] += w * F;
+        }
       else
         local(ia, ja) -= F;
       if (foot[b])
-        root_flux -= F;
+        {
+          root_flux -= F;
+          taken_volume[b] -= w * F;
+        }
       else
         local(ia + di, ja + dj) += F;
     };
@@ -574,11 +584,17 @@ namespace livebridge
                 return;
               const double F = c * (rho[a] - rho[b]);
               if (foot[a])
-                root += F;
+                {
+                  root += F;
+                  taken_volume[a] += w * F;
+                }
               else
                 local(ia, ja) -= F;
               if (foot[b])
-                root -= F;
+                {
+                  root -= F;
+                  taken_volume[b] -= w * F;
+                }
               else
                 local(ib, jb) += F;
             };

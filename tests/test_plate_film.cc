@@ -158,6 +158,17 @@ TEST(PlateFilm, VolumeBalanceClosesWithGrowth)
             << ", balance " << plate.balance_error() << std::endl;
   EXPECT_GT(plate.grown(), 0.0);
   EXPECT_GT(plate.root_inflow(), 0.0);
+  // where the film took its volume (the sink's pattern) adds up to the
+  // inflow, also across a change of the foot
+  plate.clear_taken();
+  const double inflow = plate.root_inflow();
+  plate.advance_to(T + 1, plate.sample_foot([R](double x, double y) {
+    return x * x / (1.4 * 1.4) + y * y <= R * R;
+  }));
+  double taken = 0;
+  for (const auto &[cell, volume] : plate.taken())
+    taken += volume;
+  EXPECT_NEAR(taken, plate.root_inflow() - inflow, 1e-9 * taken);
 
   // No growth, no diffusion: the inflow is h v_s 2 pi R t (round foot).
   BiologyParameters plain_bio;

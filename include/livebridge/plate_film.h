@@ -5,6 +5,7 @@
 
 #include <array>
 #include <functional>
+#include <map>
 #include <vector>
 
 namespace livebridge
@@ -208,6 +209,22 @@ namespace livebridge
     {
       return n_steps;
     }
+    /**
+     * Volume the film took from the bridge at each cell since the last
+     * clear_taken() [µm^3], by cell index i + n j: the flux out of each foot
+     * cell, the film a foot covered (negative) and the plate it freed. Sums
+     * to the change of root_inflow().
+     */
+    const std::map<std::size_t, double> &
+    taken() const
+    {
+      return taken_volume;
+    }
+    void
+    clear_taken()
+    {
+      taken_volume.clear();
+    }
     /** Cells under the current foot. */
     std::size_t
     foot_cells() const;
@@ -238,8 +255,9 @@ namespace livebridge
     std::vector<float> reach;
     /** Unit outward ray direction normal to x faces (index i + (n+1) j,
      *  face left of cell i) and y faces (i + n j, below cell j). */
-    std::vector<float> ex_face, ey_face;
-    Foot               foot;
+    std::vector<float>            ex_face, ey_face;
+    Foot                          foot;
+    std::map<std::size_t, double> taken_volume;
     /** travel W(t) = int_0^t v_s [µm]. */
     double       travel = 0;
     double       t_film = 0, inflow = 0, growth = 0, initial = 0;
