@@ -57,38 +57,58 @@ namespace livebridge
     }
 
     /**
-     * Feature transform of an n x n grid: for every cell the index of the
-     * nearest cell (Euclidean, exact) with source[c] set; -1 if none.
+     * Feature transform on the window [x0, x1) x [y0, y1) of an n x n grid:
+     * for every cell of the window (index (i - x0) + (x1 - x0) (j - y0))
+     * the grid index of the nearest cell of the window (Euclidean, exact)
+     * with source[c] set; -1 everywhere if there is none.
      */
     std::vector<int>
-    nearest_source(const std::vector<char> &source, const unsigned int n)
+    nearest_source(const std::vector<char> &source,
+                   const unsigned int       n,
+                   const unsigned int       x0,
+                   const unsigned int       x1,
+                   const unsigned int       y0,
+                   const unsigned int       y1)
     {
-      const std::size_t   N = source.size();
-      std::vector<double> g(N);
-      std::vector<int>    row(N), nearest(N, -1);
-      if (std::find(source.begin(), source.end(), char(1)) == source.end())
+      const unsigned int  nx = x1 - x0, ny = y1 - y0;
+      const std::size_t   M = std::size_t(nx) * ny;
+      std::vector<double> g(M);
+      std::vector<int>    row(M), nearest(M, -1);
+      bool                any = false;
+      for (unsigned int j = y0; j < y1 && !any; ++j)
+        for (unsigned int i = x0; i < x1 && !any; ++i)
+          any = source[i + std::size_t(n) * j];
+      if (!any)
         return nearest;
-      std::vector<double> f(n), d(n), z(n + 1);
-      std::vector<int>    v(n), arg(n);
-      for (unsigned int i = 0; i < n; ++i) // columns: nearest source row
+      const unsigned int  m = std::max(nx, ny);
+      std::vector<double> f(m), d(m), z(m + 1);
+      std::vector<int>    v(m), arg(m);
+      f.resize(ny);
+      d.resize(ny);
+      arg.resize(ny);
+      for (unsigned int i = 0; i < nx; ++i) // columns: nearest source row
         {
-          for (unsigned int j = 0; j < n; ++j)
-            f[j] = source[i + std::size_t(n) * j] ? 0.0 : far_away;
+          for (unsigned int j = 0; j < ny; ++j)
+            f[j] =
+              source[(x0 + i) + std::size_t(n) * (y0 + j)] ? 0.0 : far_away;
           distance_1d(f, d, arg, v, z);
-          for (unsigned int j = 0; j < n; ++j)
+          for (unsigned int j = 0; j < ny; ++j)
             {
-              g[i + std::size_t(n) * j]   = d[j];
-              row[i + std::size_t(n) * j] = arg[j];
+              g[i + std::size_t(nx) * j]   = d[j];
+              row[i + std::size_t(nx) * j] = arg[j];
             }
         }
-      for (unsigned int j = 0; j < n; ++j) // rows: nearest column
+      f.resize(nx);
+      d.resize(nx);
+      arg.resize(nx);
+      for (unsigned int j = 0; j < ny; ++j) // rows: nearest column
         {
-          for (unsigned int i = 0; i < n; ++i)
-            f[i] = g[i + std::size_t(n) * j];
+          for (unsigned int i = 0; i < nx; ++i)
+            f[i] = g[i + std::size_t(nx) * j];
           distance_1d(f, d, arg, v, z);
-          for (unsigned int i = 0; i < n; ++i)
-            nearest[i + std::size_t(n) * j] =
-              arg[i] + n * row[arg[i] + std::size_t(n) * j];
+          for (unsigned int i = 0; i < nx; ++i)
+            nearest[i + std::size_t(nx) * j] =
+              (x0 + arg[i]) + n * (y0 + row[arg[i] + std::size_t(nx) * j]);
         }
       return nearest;
     }
@@ -125,10 +145,13 @@ namespace livebridge
     ex_face.assign(std::size_t(n + 1) * n, 0.0f);
     ey_face.assign(std::size_t(n + 1) * n, 0.0f);
     foot.assign(N, 0);
-    set_root(initial_foot);
-    update_geometry(); // even if the foot is empty
-    inflow = 0;        // the initial foot is not film
-    taken_volume.clear();
+    for (std::size_t c = 0; c < N; ++c)
+      if (initial_foot[c])
+        {
+          foot[c] = 1;
+          rho[c]  = 1.0;
+        }
+    update_geometry(true); // even if the foot is empty
     initial = volume();
   }
 
@@ -198,11 +221,40 @@ namespace livebridge
     return biology.film_thickness * dx * dx * v;
   }
 
+  std::array<unsigned int, 4>
+  PlateFilm::active_bounds(const unsigned int margin) const
+  {
+    unsigned int a0 = n, a1 = 0, b0 = n, b1 = 0;
+    for (unsigned int j = 0; j < n; ++j)
+      for (unsigned int i = 0; i < n; ++i)
+        if (reached(i + std::size_t(n) * j) || rho[i + std::size_t(n) * j] != 0)
+          {
+            a0 = std::min(a0, i);
+            a1 = std::max(a1, i + 1);
+            b0 = std::min(b0, j);
+            b1 = std::max(b1, j + 1);
+          }
+    if (a1 == 0)
+      a0 = b0 = a1 = b1 = n / 2;
+    return {{a0 >= margin ? a0 - margin : 0,
+             std::min(n, a1 + margin),
+             b0 >= margin ? b0 - margin : 0,
+             std::min(n, b1 + margin)}};
+  }
+
   void
-  PlateFilm::update_geometry()
+  PlateFilm::update_geometry(const bool whole_grid)
   {
     const std::size_t N  = rho.size();
     const int         nn = n;
+    // The window of cells updated: the whole grid, or the active cells and
+    // a margin (set_root decides when the reach beyond can change)
+    const auto window = whole_grid ? std::array<unsigned int, 4>{{0, n, 0, n}}
+                                   : active_bounds(window_margin);
+    const int  wx0 = window[0], wx1 = window[1], wy0 = window[2],
+              wy1 = window[3], wnx = wx1 - wx0;
+    geometry_window = window;
+    geometry_travel = travel;
     // The foot's edge as a smooth curve: the edge cells (foot cells with a
     // bare neighbour) carry the outward normal of the foot indicator
     // smoothed by a Gaussian (sigma 1.5 cells) and the point where the
@@ -211,8 +263,8 @@ namespace livebridge
     // film out in parallel strips from its flat steps and fans from its
     // corners, and overestimates the edge's length by up to sqrt 2.
     std::vector<char> edge(N, 0);
-    for (int j = 0; j < nn; ++j)
-      for (int i = 0; i < nn; ++i)
+    for (int j = wy0; j < wy1; ++j)
+      for (int i = wx0; i < wx1; ++i)
         {
           const std::size_t c = i + std::size_t(n) * j;
           if (!foot[c])
@@ -228,7 +280,8 @@ namespace livebridge
                 edge[c] = 1;
             }
         }
-    const std::vector<int> nearest = nearest_source(edge, n);
+    const std::vector<int> nearest =
+      nearest_source(edge, n, wx0, wx1, wy0, wy1);
     if (nearest[0] < 0)
       {
         // no foot: no rays, no reach
@@ -243,8 +296,8 @@ namespace livebridge
         std::vector<double>                lengths;
         const int                          r      = 3;
         const double                       sigma2 = 1.5 * 1.5;
-        for (int j = 0; j < nn; ++j)
-          for (int i = 0; i < nn; ++i)
+        for (int j = wy0; j < wy1; ++j)
+          for (int i = wx0; i < wx1; ++i)
             {
               const std::size_t c = i + std::size_t(n) * j;
               if (!edge[c])
@@ -310,24 +363,30 @@ namespace livebridge
           return l > 0 ? std::array<double, 2>{{Ex / l, Ey / l}}
                        : std::array<double, 2>{{0.0, 0.0}};
         };
-        const int                          K  = 4;
-        const int                          nc = (nn - 1) / K + 2;
-        std::vector<std::array<double, 2>> coarse(std::size_t(nc) * nc);
-        auto node = [&](const int a) { return std::min(a * K, nn - 1); };
-        for (int b = 0; b < nc; ++b)
-          for (int a = 0; a < nc; ++a)
+        const int K   = 4;
+        const int ncx = (wx1 - wx0 - 1) / K + 2, ncy = (wy1 - wy0 - 1) / K + 2;
+        std::vector<std::array<double, 2>> coarse(std::size_t(ncx) * ncy);
+        auto                               node_x = [&](const int a) {
+          return std::min(wx0 + a * K, wx1 - 1);
+        };
+        auto node_y = [&](const int b) {
+          return std::min(wy0 + b * K, wy1 - 1);
+        };
+        for (int b = 0; b < ncy; ++b)
+          for (int a = 0; a < ncx; ++a)
             {
-              const auto x                    = cell_centre(node(a), node(b));
-              coarse[a + std::size_t(nc) * b] = field(x[0], x[1]);
+              const auto x = cell_centre(node_x(a), node_y(b));
+              coarse[a + std::size_t(ncx) * b] = field(x[0], x[1]);
             }
         std::vector<float> ex_cell(N), ey_cell(N);
-        for (int j = 0; j < nn; ++j)
-          for (int i = 0; i < nn; ++i)
+        for (int j = wy0; j < wy1; ++j)
+          for (int i = wx0; i < wx1; ++i)
             {
               const std::size_t c = i + std::size_t(n) * j;
               // the nearest edge point among the edge cells about the
               // nearest edge cell
-              const int  p = nearest[c], pi = p % nn, pj = p / nn;
+              const int  p  = nearest[(i - wx0) + std::size_t(wnx) * (j - wy0)];
+              const int  pi = p % nn, pj = p / nn;
               const auto x    = cell_centre(i, j);
               double     best = far_away;
               int        q    = -1;
@@ -361,23 +420,23 @@ namespace livebridge
                 E = field(x[0], x[1]);
               else
                 {
-                  const int    a = std::min(i / K, nc - 2);
-                  const int    b = std::min(j / K, nc - 2);
+                  const int    a = std::min((i - wx0) / K, ncx - 2);
+                  const int    b = std::min((j - wy0) / K, ncy - 2);
                   const double sa =
-                    std::clamp(double(i - node(a)) /
-                                 std::max(1, node(a + 1) - node(a)),
+                    std::clamp(double(i - node_x(a)) /
+                                 std::max(1, node_x(a + 1) - node_x(a)),
                                0.0,
                                1.0);
                   const double sb =
-                    std::clamp(double(j - node(b)) /
-                                 std::max(1, node(b + 1) - node(b)),
+                    std::clamp(double(j - node_y(b)) /
+                                 std::max(1, node_y(b + 1) - node_y(b)),
                                0.0,
                                1.0);
                   for (unsigned int k = 0; k < 2; ++k)
-                    E[k] = (1 - sa) * (1 - sb) * coarse[a + nc * b][k] +
-                           sa * (1 - sb) * coarse[a + 1 + nc * b][k] +
-                           (1 - sa) * sb * coarse[a + nc * (b + 1)][k] +
-                           sa * sb * coarse[a + 1 + nc * (b + 1)][k];
+                    E[k] = (1 - sa) * (1 - sb) * coarse[a + ncx * b][k] +
+                           sa * (1 - sb) * coarse[a + 1 + ncx * b][k] +
+                           (1 - sa) * sb * coarse[a + ncx * (b + 1)][k] +
+                           sa * sb * coarse[a + 1 + ncx * (b + 1)][k];
                 }
               const double w =
                 foot[c] ? 0.0 : std::clamp((d - dx) / (2 * dx), 0.0, 1.0);
@@ -392,15 +451,15 @@ namespace livebridge
           const double g = std::hypot(normal, transverse);
           return g > 1e-6 ? float(normal / g) : 0.0f;
         };
-        for (int j = 0; j < nn; ++j)
-          for (int i = 1; i < nn; ++i) // face between (i-1, j) and (i, j)
+        for (int j = wy0; j < wy1; ++j)
+          for (int i = wx0 + 1; i < wx1; ++i) // between (i-1, j) and (i, j)
             {
               const std::size_t a = (i - 1) + std::size_t(n) * j, b = a + 1;
               ex_face[i + std::size_t(n + 1) * j] =
                 unit(ex_cell[a] + ex_cell[b], ey_cell[a] + ey_cell[b]);
             }
-        for (int j = 1; j < nn; ++j) // face between (i, j-1) and (i, j)
-          for (int i = 0; i < nn; ++i)
+        for (int j = wy0 + 1; j < wy1; ++j) // between (i, j-1) and (i, j)
+          for (int i = wx0; i < wx1; ++i)
             {
               const std::size_t a = i + std::size_t(n) * (j - 1), b = a + n;
               ey_face[i + std::size_t(n) * j] =
@@ -408,22 +467,11 @@ namespace livebridge
             }
       }
     // the cells that may change: all reached ones and a margin
-    unsigned int a0 = n, a1 = 0, b0 = n, b1 = 0;
-    for (unsigned int j = 0; j < n; ++j)
-      for (unsigned int i = 0; i < n; ++i)
-        if (reached(i + std::size_t(n) * j) || rho[i + std::size_t(n) * j] != 0)
-          {
-            a0 = std::min(a0, i);
-            a1 = std::max(a1, i + 1);
-            b0 = std::min(b0, j);
-            b1 = std::max(b1, j + 1);
-          }
-    if (a1 == 0)
-      a0 = b0 = a1 = b1 = n / 2;
-    i0 = a0 >= 2 ? a0 - 2 : 0;
-    j0 = b0 >= 2 ? b0 - 2 : 0;
-    i1 = std::min(n, a1 + 2);
-    j1 = std::min(n, b1 + 2);
+    const auto box = active_bounds(2);
+    i0             = box[0];
+    i1             = box[1];
+    j0             = box[2];
+    j1             = box[3];
   }
 
   void
@@ -433,7 +481,8 @@ namespace livebridge
       throw std::invalid_argument("PlateFilm: foot of the wrong size");
     const double w       = biology.film_thickness * dx * dx;
     const bool   retract = parameters.receding_foot == "retracts";
-    bool         changed = false;
+    bool         changed = false, whole_grid = false;
+    const auto  &g = geometry_window;
     for (std::size_t c = 0; c < foot.size(); ++c)
       {
         const bool now = new_foot[c] != 0;
@@ -442,6 +491,10 @@ namespace livebridge
         changed = true;
         if (now)
           {
+            const unsigned int i = c % n, j = c / n;
+            if (i < g[0] || i >= g[1] || j < g[2] || j >= g[3] ||
+                dist[c] > travel - geometry_travel)
+              whole_grid = true;
             // the foot covers film: its volume goes to the bridge
             inflow -= w * rho[c];
             taken_volume[c] -= w * rho[c];
@@ -457,8 +510,13 @@ namespace livebridge
           }
         foot[c] = now ? 1 : 0;
       }
-    if (changed)
-      update_geometry();
+    if (!changed)
+      return;
+    // The reach beyond the active window can only change if the foot
+    // advanced by more than the front travelled since the last update
+    // (d_new >= d_old - delta, delta the largest distance of a newly
+    // covered cell from the old foot): then the whole grid is updated.
+    update_geometry(whole_grid);
   }
 
   double
@@ -482,6 +540,14 @@ namespace livebridge
     j0 = j0 > 0 ? j0 - 1 : 0;
     i1 = std::min(n, i1 + 1);
     j1 = std::min(n, j1 + 1);
+    // the rays and distances are known in the window of the last update:
+    // renew it before the active cells reach its edge
+    {
+      const auto &g = geometry_window;
+      if ((i0 < g[0] + 2 && g[0] > 0) || (j0 < g[2] + 2 && g[2] > 0) ||
+          (i1 + 2 > g[1] && g[1] < n) || (j1 + 2 > g[3] && g[3] < n))
+        update_geometry(false);
+    }
     if (i0 < 2 || j0 < 2 || i1 + 2 > n || j1 + 2 > n)
       for (unsigned int j = j0; j < j1; ++j)
         for (unsigned int i = i0; i < i1; ++i)

@@ -236,8 +236,15 @@ namespace livebridge
      *  on a change, recompute distance, ray directions and reach. */
     void
     set_root(const Foot &foot);
+    /** Distance, rays and reach on the whole grid or on the active cells
+     *  and a margin of window_margin cells. */
     void
-    update_geometry();
+    update_geometry(bool whole_grid);
+    /** Bounding box [i0, i1) x [j0, j1) of the foot, the reached cells and
+     *  the film, widened by @p margin cells. */
+    std::array<unsigned int, 4>
+                                  active_bounds(unsigned int margin) const;
+    static constexpr unsigned int window_margin = 16;
     bool
     reached(std::size_t c) const
     {
@@ -258,6 +265,9 @@ namespace livebridge
     std::vector<float>            ex_face, ey_face;
     Foot                          foot;
     std::map<std::size_t, double> taken_volume;
+    /** Window of the last geometry update and the travel then. */
+    std::array<unsigned int, 4> geometry_window{{0, 0, 0, 0}};
+    double                      geometry_travel = 0;
     /** travel W(t) = int_0^t v_s [µm]. */
     double       travel = 0;
     double       t_film = 0, inflow = 0, growth = 0, initial = 0;
