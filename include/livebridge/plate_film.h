@@ -73,10 +73,12 @@ namespace livebridge
    * h v_s times the edge length on average along the edge, not cell by
    * cell (the staircase). D_f spreads rho only inside the reached region: a
    * film with D_f > 0 does not speed up by 2 sqrt(D_f alpha) as the 1-D
-   * film does. A foot change costs a feature transform of the grid and
-   * the field E (exact within 32 cells of the edge, interpolated from every
-   * 4th cell beyond). Memory: about 21 bytes per cell (4 million cells for
-   * a film 4 mm across at dx = 2 µm). Units: µm, h.
+   * film does. A foot change costs a feature transform and the field E
+   * (exact within 32 cells of the edge, interpolated from every 4th cell
+   * beyond) on the active cells and a margin of 16 (the whole grid only if
+   * the foot advanced further than the front travelled since the last
+   * change: only then can the reach beyond change). Memory: about 21 bytes per
+   * cell (4 million cells for a film 4 mm across at dx = 2 µm). Units: µm, h.
    */
   class PlateFilm
   {
