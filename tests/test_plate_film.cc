@@ -233,3 +233,47 @@ TEST(PlateFilm, MovingFootKeepsTheBooks)
       EXPECT_LT(film.balance_error(), 1e-10);
     }
 }
+
+// A round foot off the axis and two separate feet (two aggregates): the
+// front is at R + v_s t from each foot's centre within two grid spacings
+// on the sides facing away, and the books close.
+TEST(PlateFilm, OffCentreAndTwoFeet)
+{
+  BiologyParameters bio;
+  FilmParameters    fp;
+  fp.mesh_spacing  = 4;
+  const double v_s = bio.spreading_velocity, R = 60, T = 15;
+  // off-centre foot at (150, -80)
+  const auto off = [R](double x, double y) {
+    return std::hypot(x - 150, y + 80) <= R;
+  };
+  PlateFilm one(bio, fp, 150 + R + v_s * T + 40, off);
+  one.advance_to(T, one.sample_foot(off));
+  for (const double degrees : {0.0, 90.0, 200.0, 300.0})
+    {
+      const double a     = degrees * pi / 180;
+      const double front = one.front_along(150, -80, std::cos(a), std::sin(a));
+      std::cout << "off-centre foot, " << degrees << " deg: front at " << front
+                << " um from its centre, R + v_s t = " << R + v_s * one.time()
+                << std::endl;
+      EXPECT_NEAR(front, R + v_s * one.time(), 2 * fp.mesh_spacing)
+        << degrees << " deg";
+    }
+  EXPECT_LT(one.balance_error(), 1e-12);
+  // two feet at (-120, 0) and (120, 0): outward along the x axis
+  const auto two = [R](double x, double y) {
+    return std::hypot(x + 120, y) <= R || std::hypot(x - 120, y) <= R;
+  };
+  PlateFilm pair(bio, fp, 120 + R + v_s * T + 40, two);
+  pair.advance_to(T, pair.sample_foot(two));
+  const double right = pair.front_along(120, 0, 1, 0);
+  const double left  = pair.front_along(-120, 0, -1, 0);
+  std::cout << "two feet: fronts at " << right << " and " << left
+            << " um from the centres, R + v_s t = " << R + v_s * pair.time()
+            << "; covered area " << pair.covered_area() << " um^2" << std::endl;
+  EXPECT_NEAR(right, R + v_s * pair.time(), 2 * fp.mesh_spacing);
+  EXPECT_NEAR(left, R + v_s * pair.time(), 2 * fp.mesh_spacing);
+  // the films met between the feet: the plate between them is covered
+  EXPECT_GE(pair.density_at(0, 0), PlateFilm::edge_density);
+  EXPECT_LT(pair.balance_error(), 1e-12);
+}
