@@ -173,16 +173,17 @@ namespace livebridge
     double
     density(unsigned int i, unsigned int j) const
     {
-      return rho[i + n * j];
+      return rho[i + std::size_t(n) * j];
     }
     /**
      * Signed distance of cell (i, j)'s centre to the current foot's edge
-     * [µm] (< 0 under the foot), from the last foot change.
+     * [µm] (< 0 under the foot), from the last foot change; known near the
+     * film (the last update's window), stale far beyond it.
      */
     double
     signed_distance(unsigned int i, unsigned int j) const
     {
-      return dist[i + n * j];
+      return dist[i + std::size_t(n) * j];
     }
     /** Signed distance to the foot's edge at (x, y), nearest cell. */
     double
