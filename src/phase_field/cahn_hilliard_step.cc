@@ -129,8 +129,12 @@ namespace livebridge
       std::vector<double>         sv(n), sc(n);
       std::vector<Tensor<1, dim>> sgv(n), sgc(n);
       std::vector<unsigned int>   component(n);
+      std::vector<unsigned int>   phi_shapes, mu_shapes;
       for (unsigned int k = 0; k < n; ++k)
-        component[k] = fe.system_to_component_index(k).first;
+        {
+          component[k] = fe.system_to_component_index(k).first;
+          (component[k] == 0 ? phi_shapes : mu_shapes).push_back(k);
+        }
       std::vector<double> fphi(face_quadrature.size()),
         fphi_old(face_quadrature.size());
 
@@ -173,13 +177,18 @@ namespace livebridge
                              0.0,
                              1.0);
                 const double M = M0 + settings.tissue_mobility * s_old * s_old;
-                // shape values and gradients at q, evaluated once
+                // shape values and gradients at q, evaluated once; FE_Q x
+                // FE_Q is primitive, so shape k is nonzero only in its own
+                // component and sv/sgv (phi) or sc/sgc (mu) is zero
                 for (unsigned int k = 0; k < n; ++k)
                   {
-                    sv[k]  = fe_values[phi_x].value(k, q);
-                    sgv[k] = fe_values[phi_x].gradient(k, q);
-                    sc[k]  = fe_values[mu_x].value(k, q);
-                    sgc[k] = fe_values[mu_x].gradient(k, q);
+                    const double          value  = fe_values.shape_value(k, q);
+                    const Tensor<1, dim> &grad   = fe_values.shape_grad(k, q);
+                    const bool            is_phi = component[k] == 0;
+                    sv[k]                        = is_phi ? value : 0.0;
+                    sgv[k] = is_phi ? grad : Tensor<1, dim>();
+                    sc[k]  = is_phi ? 0.0 : value;
+                    sgc[k] = is_phi ? Tensor<1, dim>() : grad;
                   }
                 for (unsigned int i = 0; i < n; ++i)
                   {
@@ -194,18 +203,30 @@ namespace livebridge
                                     (mu[q] - fprime - g_mu) * ci -
                                     kappa * grad_phi[q] * gci) *
                                    w;
-                    // rows of phi test functions: (vj vi/dt + M gcj.gvi);
-                    // rows of mu test functions: (cj ci - f2 vj ci - kappa
-                    // gvj.gci); FE_Q x FE_Q is primitive, so one of the two
-                    // groups vanishes for every i
-                    const bool phi_row = component[i] == 0;
-                    for (unsigned int j = 0; j < n; ++j)
-                      cell_matrix(i, j) +=
-                        (phi_row
-                           ? sv[j] * (a0 * vi - v * gvi) + M * (sgc[j] * gvi)
-                           : sc[j] * ci - f2 * sv[j] * ci -
-                               kappa * (sgv[j] * gci)) *
-                        w;
+                    // phi rows: (a0 vj vi - vj v.gvi) + M gcj.gvi;
+                    // mu rows: cj ci - f2 vj ci - kappa gvj.gci; each sum
+                    // runs over the shapes of the component it involves
+                    if (component[i] == 0)
+                      {
+                        const double phi_coefficient = (a0 * vi - v * gvi) * w;
+                        const Tensor<1, dim> mu_coefficient = (M * w) * gvi;
+                        for (const unsigned int j : phi_shapes)
+                          cell_matrix(i, j) += sv[j] * phi_coefficient;
+                        for (const unsigned int j : mu_shapes)
+                          cell_matrix(i, j) += sgc[j] * mu_coefficient;
+                      }
+                    else
+                      {
+                        const double         mu_coefficient  = ci * w;
+                        const double         phi_coefficient = -f2 * ci * w;
+                        const Tensor<1, dim> grad_coefficient =
+                          (-kappa * w) * gci;
+                        for (const unsigned int j : mu_shapes)
+                          cell_matrix(i, j) += sc[j] * mu_coefficient;
+                        for (const unsigned int j : phi_shapes)
+                          cell_matrix(i, j) +=
+                            sv[j] * phi_coefficient + sgv[j] * grad_coefficient;
+                      }
                   }
               }
             if (settings.wetting || friction > 0)

@@ -1,6 +1,7 @@
 // The living bridge (issue 4), fast variants of the scenes of prm/: the
 // coupled film spreads at v_s, tissue is conserved with growth and films,
-// the cylinder limit recovers the ODE's k, moving plates conserve volume.
+// the cylinder limit recovers the ODE's k, moving plates conserve volume,
+// the small bridge ruptures and the run goes on, bridge.prm lasts 100 h.
 // Full runs and figures: postprocess/validation.py, docs/validation.md.
 #include <gtest/gtest.h>
 
@@ -150,4 +151,60 @@ TEST(LivingBridge, PlateFilm3DSpeedAndMassBalance)
   const double Q = 2 * 2 * M_PI * *last.r_contact_top_um * h * v_s;
   EXPECT_GT(*last.V_film_um3, 0.8 * Q * 0.5);
   EXPECT_LT(*last.V_film_um3, 1.5 * Q * 0.6);
+}
+
+// small_bridge.prm at eps = 6 um, 3 cells per interface, to 12 h: it
+// ruptures (at 11.0 h with R1* = 28.2 um at the full resolution, eps = 4,
+// docs/validation.md; 10.5 h and 31.6 um here when this test was written),
+// the run goes on after the rupture, and tissue stays conserved through it.
+TEST(LivingBridge, SmallBridgeRupturesAndTheRunGoesOn)
+{
+  const auto out = pf_test::run_prm("small_bridge.prm",
+                                    {"Phase field/Interface width=6",
+                                     "Mesh/Cells per interface=3",
+                                     "Time/End time=12"},
+                                    "small_bridge");
+  std::cout << "ruptured " << out.result.ruptured << " at "
+            << out.result.t_rupture << " h; final time " << out.final_time
+            << " h; mass balance " << out.result.max_mass_balance_error
+            << std::endl;
+  ASSERT_TRUE(out.result.ruptured);
+  // within 15 % of the full-resolution rupture time
+  EXPECT_NEAR(out.result.t_rupture, 11.0, 0.15 * 11.0);
+  const auto R1_star =
+    livebridge::radius_before_rupture(out.records, out.result, 2.0);
+  ASSERT_TRUE(R1_star);
+  std::cout << "R1* " << *R1_star << " um" << std::endl;
+  EXPECT_NEAR(*R1_star, 28.2, 0.2 * 28.2);
+  // Stop at rupture = false: the run reached its end time
+  EXPECT_NEAR(out.final_time, 12.0, 1e-9);
+  EXPECT_LT(out.result.max_mass_balance_error, 1e-6);
+}
+
+// bridge.prm at eps = 6 um, 3 cells per interface, the full 100 h: the
+// bridge does not rupture (the paper's quasi-stable bridge) and thins
+// slowly; at the full resolution (eps = 4) R1(100 h) = 153.5 um and
+// k = -0.237 um/h (docs/validation.md).
+TEST(LivingBridge, BridgeDoesNotRuptureIn100Hours)
+{
+  const auto out = pf_test::run_prm("bridge.prm",
+                                    {"Phase field/Interface width=6",
+                                     "Mesh/Cells per interface=3",
+                                     "Output/Interval=5"},
+                                    "bridge_100h");
+  ASSERT_FALSE(out.records.empty());
+  const auto &last = out.records.back();
+  ASSERT_TRUE(last.R1_um);
+  const auto k = livebridge::thinning_velocity(out.records, out.result);
+  std::cout << "ruptured " << out.result.ruptured << "; R1(" << last.t_h
+            << " h) = " << *last.R1_um << " um; k = " << (k ? *k : 0.0)
+            << " um/h; mass balance " << out.result.max_mass_balance_error
+            << std::endl;
+  EXPECT_FALSE(out.result.ruptured);
+  EXPECT_NEAR(out.final_time, 100.0, 1e-9);
+  EXPECT_NEAR(*last.R1_um, 153.5, 0.03 * 153.5);
+  ASSERT_TRUE(k);
+  EXPECT_LT(*k, 0.0);
+  EXPECT_GT(*k, -0.5);
+  EXPECT_LT(out.result.max_mass_balance_error, 1e-6);
 }
