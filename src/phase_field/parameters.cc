@@ -129,6 +129,14 @@ namespace livebridge
                         "[h] Upper bound of the adaptive step.",
                         Patterns::Double(1e-14, 1e8));
       prm.add_parameter(
+        "Maximum step growth",
+        max_step_growth,
+        "[-] Largest factor by which the step may grow after an accepted "
+        "step (the controller's factor 0.9 (Tolerance/error)^(1/(p+1)) is "
+        "capped by it). Smaller values trade a few more steps for fewer "
+        "rejected ones (1.1-10).",
+        Patterns::Double(1.1, 10));
+      prm.add_parameter(
         "Tolerance",
         tolerance,
         "[-] Local error tolerance: a step is rejected when the estimated "

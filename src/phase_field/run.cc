@@ -330,7 +330,7 @@ namespace livebridge
                       "below Minimum time step");
                   continue;
                 }
-              double factor = 2.0;
+              double factor = pf.max_step_growth;
               if (out.result.steps > 0)
                 {
                   double err =
@@ -353,7 +353,7 @@ namespace livebridge
                             cc / (cc + cp) / scale;
                       order = 2;
                     }
-                  factor = std::min(2.0,
+                  factor = std::min(pf.max_step_growth,
                                     0.9 * std::pow(pf.tolerance /
                                                      std::max(err, 1e-300),
                                                    1.0 / (order + 1)));

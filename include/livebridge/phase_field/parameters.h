@@ -69,6 +69,8 @@ namespace livebridge
       double       min_dt           = 1.0e-8;
       double       max_dt           = 1.0;
       double       tolerance        = 1.0e-3;
+      /** Largest factor by which one accepted step may grow the next. */
+      double       max_step_growth  = 2.0;
       double       newton_tolerance = 1.0e-9;
       unsigned int max_newton       = 12;
       /** Stop when a step of Maximum time step changes phi by less than
