@@ -111,6 +111,17 @@ namespace livebridge
   }
 
   void
+  RadialFilm::detach()
+  {
+    // nodes 0..root_node were foot, not film: emptying them changes neither
+    // the film volume nor the books; with root_node = 0 the root flux is
+    // 2 pi r_0 h v_s = 0
+    for (unsigned int i = 0; i <= root_node; ++i)
+      rho[i] = 0.0;
+    root_node = 0;
+  }
+
+  void
   RadialFilm::step(const double dt)
   {
     const double       w     = biology.film_thickness * 2 * PI * dr;

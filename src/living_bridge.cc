@@ -443,15 +443,26 @@ namespace livebridge
               {
                 // no foot: nothing feeds the film any more. The bulk still
                 // owes the rest of the film's last step; take it from the
-                // tissue near that plate and close the track.
-                if (films[plate] && films[plate]->t1() > t)
+                // tissue near that plate and close the track. A radial film
+                // then goes on unrooted (spreading and growing, no inflow).
+                if (films[plate] && !films[plate]->detached)
                   {
-                    auto        &f = *films[plate];
-                    const double owed =
-                      f.root_inflow() - f.at(t, f.inflow0, f.root_inflow());
-                    add_film_sink(plate, -1.0, owed / dt, source);
-                    f.t0 = f.t1();
+                    auto &f = *films[plate];
+                    if (f.t1() > t)
+                      {
+                        const double owed =
+                          f.root_inflow() - f.at(t, f.inflow0, f.root_inflow());
+                        add_film_sink(plate, -1.0, owed / dt, source);
+                        f.t0 = f.t1();
+                      }
+                    if (f.radial)
+                      {
+                        f.radial->detach();
+                        f.detached = true;
+                      }
                   }
+                if (films[plate] && films[plate]->detached)
+                  films[plate]->advance_past(t + dt, 0.0, bio, dx);
                 continue;
               }
             if (!films[plate])
@@ -472,7 +483,8 @@ namespace livebridge
                 f.t_start = f.t0 = t;
                 f.front0         = f.front_radius();
               }
-            auto &f = *films[plate];
+            auto &f    = *films[plate];
+            f.detached = false; // a foot (again): the film is rooted there
             if (planar_film)
               f.foot = std::move(foot);
             const double before = f.at(t, f.inflow0, f.root_inflow());

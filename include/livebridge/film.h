@@ -65,6 +65,15 @@ namespace livebridge
     void
     advance_to(double t, double r_root);
 
+    /**
+     * The foot has left the plate (the bridge ruptured there): the film
+     * goes on without a root, so nothing feeds it; the plate under the old
+     * foot is bare (its tissue left with the bulk). Call advance_to() with
+     * r_root = 0 afterwards; a foot that comes back re-roots the film.
+     */
+    void
+    detach();
+
     /** Film time [h]. */
     double
     time() const

@@ -145,6 +145,8 @@ namespace livebridge
       PlateFilm::Foot foot;
       /** Scene time at which this film's clock started [h]. */
       double t_start = 0;
+      /** The foot left the plate and the radial film goes on unrooted. */
+      bool detached = false;
       /** Scene time, inflow, volume, growth, front of the previous step. */
       double t0 = 0, inflow0 = 0, volume0 = 0, grown0 = 0, front0 = 0;
       /** Step the film until its time reaches scene time @p t. */

@@ -156,7 +156,8 @@ TEST(LivingBridge, PlateFilm3DSpeedAndMassBalance)
 // small_bridge.prm at eps = 6 um, 3 cells per interface, to 12 h: it
 // ruptures (at 11.0 h with R1* = 28.2 um at the full resolution, eps = 4,
 // docs/validation.md; 10.5 h and 31.6 um here when this test was written),
-// the run goes on after the rupture, and tissue stays conserved through it.
+// the run goes on after the rupture, the films go on spreading without a
+// foot, and tissue stays conserved through it.
 TEST(LivingBridge, SmallBridgeRupturesAndTheRunGoesOn)
 {
   const auto out = pf_test::run_prm("small_bridge.prm",
@@ -176,8 +177,22 @@ TEST(LivingBridge, SmallBridgeRupturesAndTheRunGoesOn)
   ASSERT_TRUE(R1_star);
   std::cout << "R1* " << *R1_star << " um" << std::endl;
   EXPECT_NEAR(*R1_star, 28.2, 0.2 * 28.2);
-  // Stop at rupture = false: the run reached its end time
+  // Stop at rupture = false: the run reached its end time, and the films,
+  // unrooted once the feet have left the plates, kept spreading at v_s
   EXPECT_NEAR(out.final_time, 12.0, 1e-9);
+  const livebridge::ObservableRecord *at_rupture = nullptr;
+  for (const auto &r : out.records)
+    if (std::abs(r.t_h - out.result.t_rupture) < 1e-9)
+      at_rupture = &r;
+  const auto &last = out.records.back();
+  ASSERT_TRUE(at_rupture && at_rupture->R_film_bottom_um &&
+              last.R_film_bottom_um && last.R_film_top_um);
+  const double advance = *last.R_film_bottom_um - *at_rupture->R_film_bottom_um;
+  const double expected = v_s * (last.t_h - out.result.t_rupture);
+  std::cout << "film front after rupture: +" << advance << " um in "
+            << last.t_h - out.result.t_rupture << " h" << std::endl;
+  EXPECT_NEAR(advance, expected, 0.05 * expected);
+  EXPECT_NEAR(*last.R_film_top_um, *last.R_film_bottom_um, 1.0);
   EXPECT_LT(out.result.max_mass_balance_error, 1e-6);
 }
 
