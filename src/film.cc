@@ -225,10 +225,4 @@ namespace livebridge
     return r[root_node];
   }
 
-  double
-  RadialFilm::balance_error() const
-  {
-    const double V = volume();
-    return std::abs(V - initial - inflow - growth) / std::max(V, 1.0);
-  }
 } // namespace livebridge

@@ -781,10 +781,4 @@ namespace livebridge
     return found;
   }
 
-  double
-  PlateFilm::balance_error() const
-  {
-    const double V = volume();
-    return std::abs(V - initial - inflow - growth) / std::max(V, 1.0);
-  }
 } // namespace livebridge

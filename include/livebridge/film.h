@@ -1,5 +1,7 @@
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include <deal.II/base/parameter_handler.h>
@@ -29,6 +31,44 @@ namespace livebridge
   };
 
   /**
+   * The volume books every film keeps (µm^3): what its root fed in, what
+   * grew inside it, its volume at the start, and the film steps taken. The
+   * balance V_film - V_film(0) - inflow - grown closes to round-off.
+   */
+  class FilmBooks
+  {
+  public:
+    /** Volume fed in from the root so far [µm^3]. */
+    double
+    root_inflow() const
+    {
+      return inflow;
+    }
+    /** Volume grown inside the film so far [µm^3]. */
+    double
+    grown() const
+    {
+      return growth;
+    }
+    /** Number of film steps taken. */
+    unsigned int
+    steps() const
+    {
+      return n_steps;
+    }
+
+  protected:
+    /** |V - V(0) - inflow - grown| / max(V, 1) for the film volume V. */
+    double
+    balance_error_of(const double V) const
+    {
+      return std::abs(V - initial - inflow - growth) / std::max(V, 1.0);
+    }
+    double       inflow = 0, growth = 0, initial = 0;
+    unsigned int n_steps = 0;
+  };
+
+  /**
    * The active spreading film on one plate of an axisymmetric scene: the
    * monolayer density rho(r, t) in [0, 1] obeys (DESIGN.md §3)
    *   d_t rho + (1/r) d_r (r rho v_s) = D_f (1/r) d_r (r d_r rho)
@@ -45,7 +85,7 @@ namespace livebridge
    * conservative diffusion step. Every transfer of volume is booked, so the
    * film's volume balance closes to round-off. Units: µm, h.
    */
-  class RadialFilm
+  class RadialFilm : public FilmBooks
   {
   public:
     /**
@@ -97,26 +137,11 @@ namespace livebridge
     /** Film volume h int_{r > r_root} rho 2 pi r dr [µm^3]. */
     double
     volume() const;
-    /** Volume fed in from the root so far [µm^3]. */
-    double
-    root_inflow() const
-    {
-      return inflow;
-    }
-    /** Volume grown inside the film so far [µm^3]. */
-    double
-    grown() const
-    {
-      return growth;
-    }
     /** |V_film - V_film(0) - inflow - grown| / max(V_film, 1) */
     double
-    balance_error() const;
-    /** Number of film steps taken. */
-    unsigned int
-    steps() const
+    balance_error() const
     {
-      return n_steps;
+      return balance_error_of(volume());
     }
 
   private:
@@ -131,7 +156,6 @@ namespace livebridge
     const double            dr;
     std::vector<double>     r, rho;
     unsigned int            root_node; ///< nodes 0..root_node are the foot
-    double                  t_film = 0, inflow = 0, growth = 0, initial = 0;
-    unsigned int            n_steps = 0;
+    double                  t_film = 0;
   };
 } // namespace livebridge

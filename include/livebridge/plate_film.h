@@ -80,7 +80,7 @@ namespace livebridge
    * change: only then can the reach beyond change). Memory: about 21 bytes per
    * cell (4 million cells for a film 4 mm across at dx = 2 µm). Units: µm, h.
    */
-  class PlateFilm
+  class PlateFilm : public FilmBooks
   {
   public:
     /** Cell indicator of the foot over the grid, index i + n j. */
@@ -191,26 +191,11 @@ namespace livebridge
     /** Film volume h dx^2 sum rho outside the foot [µm^3]. */
     double
     volume() const;
-    /** Volume fed in from the root so far [µm^3]. */
-    double
-    root_inflow() const
-    {
-      return inflow;
-    }
-    /** Volume grown inside the film so far [µm^3]. */
-    double
-    grown() const
-    {
-      return growth;
-    }
     /** |V_film - V_film(0) - inflow - grown| / max(V_film, 1) */
     double
-    balance_error() const;
-    /** Number of film steps taken. */
-    unsigned int
-    steps() const
+    balance_error() const
     {
-      return n_steps;
+      return balance_error_of(volume());
     }
     /**
      * Volume the film took from the bridge at each cell since the last
@@ -272,9 +257,8 @@ namespace livebridge
     std::array<unsigned int, 4> geometry_window{{0, 0, 0, 0}};
     double                      geometry_travel = 0;
     /** travel W(t) = int_0^t v_s [µm]. */
-    double       travel = 0;
-    double       t_film = 0, inflow = 0, growth = 0, initial = 0;
-    unsigned int n_steps = 0;
+    double travel = 0;
+    double t_film = 0;
     /** Cells that may change: [i0, i1) x [j0, j1). */
     unsigned int i0 = 0, i1 = 0, j0 = 0, j1 = 0;
   };

@@ -10,6 +10,7 @@
 #include "pf_test_tools.h"
 
 #include <cmath>
+#include <string>
 
 namespace
 {
@@ -30,6 +31,26 @@ namespace
         }
     return livebridge::fitted_slope(t, y);
   }
+  /** Both film fronts advance at v_s (2 %) from t_min on, tissue is
+   *  conserved (1e-6) and the bridge did not rupture. */
+  void
+  expect_films_at_v_s_and_books_closed(
+    const livebridge::phase_field::Outcome &out,
+    const double                            t_min,
+    const std::string                      &label)
+  {
+    const double top =
+      slope(out, &livebridge::ObservableRecord::R_film_top_um, t_min);
+    const double bottom =
+      slope(out, &livebridge::ObservableRecord::R_film_bottom_um, t_min);
+    std::cout << label << ": front speed top " << top << ", bottom " << bottom
+              << " um/h; mass balance " << out.result.max_mass_balance_error
+              << std::endl;
+    EXPECT_NEAR(top, v_s, 0.02 * v_s);
+    EXPECT_NEAR(bottom, v_s, 0.02 * v_s);
+    EXPECT_LT(out.result.max_mass_balance_error, 1e-6);
+    EXPECT_FALSE(out.result.ruptured);
+  }
 } // namespace
 
 // bridge.prm for 6 h: the films on both plates advance at v_s, tissue is
@@ -41,17 +62,7 @@ TEST(LivingBridge, BridgeFilmSpeedAndMassBalance)
                                     {"Time/End time=6", "Output/Interval=1"},
                                     "living_bridge");
   ASSERT_EQ(out.records.size(), 7u);
-  const double top =
-    slope(out, &livebridge::ObservableRecord::R_film_top_um, 2);
-  const double bottom =
-    slope(out, &livebridge::ObservableRecord::R_film_bottom_um, 2);
-  std::cout << "film front speed top " << top << ", bottom " << bottom
-            << " um/h; mass balance " << out.result.max_mass_balance_error
-            << std::endl;
-  EXPECT_NEAR(top, v_s, 0.02 * v_s);
-  EXPECT_NEAR(bottom, v_s, 0.02 * v_s);
-  EXPECT_LT(out.result.max_mass_balance_error, 1e-6);
-  EXPECT_FALSE(out.result.ruptured);
+  expect_films_at_v_s_and_books_closed(out, 2, "film");
   const auto &last = out.records.back();
   ASSERT_TRUE(last.V_film_um3 && last.R1_um);
   EXPECT_GT(*last.V_film_um3, 0.0);
@@ -133,17 +144,7 @@ TEST(LivingBridge, PlateFilm3DSpeedAndMassBalance)
                         "Phase field/Time stepping/Tolerance=1e-2"},
                        "plate_film_3d");
   ASSERT_EQ(out.records.size(), 7u);
-  const double top =
-    slope(out, &livebridge::ObservableRecord::R_film_top_um, 0.2);
-  const double bottom =
-    slope(out, &livebridge::ObservableRecord::R_film_bottom_um, 0.2);
-  std::cout << "3D plate film: front speed top " << top << ", bottom " << bottom
-            << " um/h; mass balance " << out.result.max_mass_balance_error
-            << std::endl;
-  EXPECT_NEAR(top, v_s, 0.02 * v_s);
-  EXPECT_NEAR(bottom, v_s, 0.02 * v_s);
-  EXPECT_LT(out.result.max_mass_balance_error, 1e-6);
-  EXPECT_FALSE(out.result.ruptured);
+  expect_films_at_v_s_and_books_closed(out, 0.2, "3D plate film");
   const auto &last = out.records.back();
   ASSERT_TRUE(last.V_film_um3 && last.r_contact_top_um);
   // at least the feet's edge flux 2 x 2 pi r_c h v_s over 0.5 h (the

@@ -64,11 +64,11 @@ namespace livebridge
 
       // --- Time stepping ---
       /** implicit | convex splitting | bdf2 */
-      std::string  scheme           = "implicit";
-      double       initial_dt       = 1.0e-3;
-      double       min_dt           = 1.0e-8;
-      double       max_dt           = 1.0;
-      double       tolerance        = 1.0e-3;
+      std::string scheme     = "implicit";
+      double      initial_dt = 1.0e-3;
+      double      min_dt     = 1.0e-8;
+      double      max_dt     = 1.0;
+      double      tolerance  = 1.0e-3;
       /** Largest factor by which one accepted step may grow the next. */
       double       max_step_growth  = 2.0;
       double       newton_tolerance = 1.0e-9;
