@@ -36,8 +36,7 @@ list(REMOVE_ITEM LIVEBRIDGE_SOURCES ${CMAKE_SOURCE_DIR}/src/main.cc)
 add_library(livebridge_core SHARED ${LIVEBRIDGE_SOURCES})
 target_include_directories(livebridge_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_compile_definitions(livebridge_core PUBLIC
-  LIVEBRIDGE_VERSION="${PROJECT_VERSION}"
-  LIVEBRIDGE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  LIVEBRIDGE_VERSION="${PROJECT_VERSION}")
 deal_ii_setup_target(livebridge_core)
 # std::array brace elision is idiomatic C++14; deal.II switches the warning on.
 target_compile_options(livebridge_core PUBLIC -Wno-missing-braces)
@@ -75,5 +74,10 @@ if(LIVEBRIDGE_MESHES)
   add_custom_target(meshes ALL DEPENDS ${LIVEBRIDGE_MESHES})
 endif()
 
-enable_testing()
-add_subdirectory(tests)
+# Tests (GoogleTest, numdiff and MPI are needed only for them).
+option(BUILD_TESTING "Build the tests (ctest)" ON)
+if(BUILD_TESTING)
+  enable_testing()
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  add_subdirectory(tests)
+endif()

@@ -8,6 +8,7 @@
 #include <deal.II/numerics/vector_tools.h>
 
 #include <livebridge/darcy.h>
+#include <livebridge/scene_parameters.h>
 
 namespace livebridge
 {
@@ -32,12 +33,13 @@ namespace livebridge
     prm.add_parameter(
       "Korteweg force",
       korteweg,
-      "true: u = -K (grad p - mu grad phi) as in DESIGN.md; the capillary "
+      "true: u = -K (grad p - mu grad phi) (docs/model.md §3.2); the capillary "
       "force is taken from the previous step (explicit), which is stable only "
       "for dt below about h^3/(K sigma) (about 1e-6 h at h = 1 µm). false "
       "(default): u = -K grad p carries only the growth and film flow, and "
       "the capillary relaxation is left to the Cahn-Hilliard flux M grad mu "
-      "with the same M = K (Phase field/Mobility = 0); see docs/model.md.",
+      "(Phase field/Korteweg mobility = true adds K s^2 to M, the same "
+      "Korteweg flux taken implicitly); see docs/model.md.",
       Patterns::Bool());
     prm.leave_subsection();
   }
@@ -223,44 +225,36 @@ namespace livebridge
   }
 
   template <int dim>
-  double
-  DarcySolver<dim>::boundary_outflow(const DoFHandler<dim> &phase_dof,
-                                     const Vector          &phase) const
+  DarcyFlow<dim>::DarcyFlow(const SceneParameters          &p,
+                            phase_field::CahnHilliard<dim> &ch)
+      : ch(ch)
+      , darcy(ch.get_triangulation(),
+              p.flow.effective_permeability(p.mechanics),
+              p.geometry.axisymmetric(),
+              {phase_field::boundary::outer_wall},
+              ch.get_dof_handler().get_fe().degree)
+      , korteweg(p.flow.korteweg)
   {
-    const QGauss<dim - 1>       quadrature(this->fe.degree + 2);
-    FEFaceValues<dim>           fv(this->fe,
-                         quadrature,
-                         update_gradients | update_normal_vectors |
-                           update_quadrature_points | update_JxW_values);
-    FEFaceValues<dim>           fv_phase(phase_dof.get_fe(),
-                               quadrature,
-                               update_values | update_gradients);
-    std::vector<Tensor<1, dim>> grad_p(quadrature.size()),
-      grad_phi(quadrature.size());
-    std::vector<double> mu(quadrature.size());
-    double              total = 0;
-    for (const auto &cell : this->dofs.active_cell_iterators())
-      if (cell->is_locally_owned())
-        for (const unsigned int f : cell->face_indices())
-          if (cell->face(f)->at_boundary() &&
-              this->dirichlet_ids.count(cell->face(f)->boundary_id()))
-            {
-              fv.reinit(cell, f);
-              fv_phase.reinit(this->matching_cell(cell, phase_dof), f);
-              fv.get_function_gradients(this->field, grad_p);
-              fv_phase[FEValuesExtractors::Scalar(0)].get_function_gradients(
-                phase, grad_phi);
-              fv_phase[FEValuesExtractors::Scalar(1)].get_function_values(phase,
-                                                                          mu);
-              for (unsigned int q = 0; q < quadrature.size(); ++q)
-                total += this->weight(fv.quadrature_point(q)) * fv.JxW(q) * -K *
-                         (grad_p[q] - mu[q] * grad_phi[q]) *
-                         fv.normal_vector(q);
-            }
-    total = Utilities::MPI::sum(total, this->tria.get_communicator());
-    return total * this->revolution_factor();
+  }
+
+  template <int dim>
+  void
+  DarcyFlow<dim>::prepare(StepContext<dim> &step)
+  {
+    if (needs_setup)
+      {
+        darcy.setup();
+        needs_setup = false;
+      }
+    const auto &dofs  = ch.get_dof_handler();
+    const auto &phase = ch.current_solution();
+    const auto &quad  = ch.cell_quadrature();
+    darcy.solve(dofs, phase, step.transport.source, quad, korteweg);
+    darcy.velocity(dofs, phase, quad, korteweg, step.transport.velocity);
   }
 
   template class DarcySolver<2>;
   template class DarcySolver<3>;
+  template class DarcyFlow<2>;
+  template class DarcyFlow<3>;
 } // namespace livebridge

@@ -2,6 +2,7 @@
 #include <deal.II/fe/fe_values.h>
 
 #include <livebridge/nutrient.h>
+#include <livebridge/scene_parameters.h>
 
 namespace livebridge
 {
@@ -121,12 +122,103 @@ namespace livebridge
           fv.get_function_values(this->field, conc);
           for (unsigned int q = 0; q < quadrature.size(); ++q)
             total += this->weight(fv.quadrature_point(q)) * fv.JxW(q) *
-                     std::clamp(phi[q], 0.0, 1.0) * conc[q];
+                     growth_density(biology.growth_rate(), phi[q], conc[q]);
         }
     total = Utilities::MPI::sum(total, this->tria.get_communicator());
-    return biology.growth_rate() * total * this->revolution_factor();
+    return total * this->revolution_factor();
+  }
+
+  template <int dim>
+  double
+  NutrientSolver<dim>::growth_density(const double alpha,
+                                      const double phi,
+                                      const double c)
+  {
+    // tissue indicator s^2 (3 - 2 s) instead of phi itself: the same
+    // sharp-interface limit, but the O(eps/R) trace of phi that
+    // Cahn-Hilliard leaves in the medium does not grow (with phi it grows
+    // like e^{alpha t} everywhere)
+    const double s = std::clamp(phi, 0.0, 1.0);
+    return alpha * s * s * (3 - 2 * s) * std::max(c, 0.0);
+  }
+
+  template <int dim>
+  void
+  NutrientSolver<dim>::growth_at(const DoFHandler<dim> &phase_dof,
+                                 const Vector          &phase,
+                                 const Quadrature<dim> &quadrature,
+                                 std::vector<double>   &growth) const
+  {
+    const unsigned int nq = quadrature.size();
+    growth.assign(std::size_t(this->tria.n_active_cells()) * nq, 0.0);
+    FEValues<dim>       fv(phase_dof.get_fe(), quadrature, update_values);
+    FEValues<dim>       fv_c(this->fe, quadrature, update_values);
+    std::vector<double> phi(nq), c(nq);
+    const double        alpha = biology.growth_rate();
+    for (const auto &cell : phase_dof.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          fv.reinit(cell);
+          fv_c.reinit(typename DoFHandler<dim>::active_cell_iterator(
+            &this->tria, cell->level(), cell->index(), &this->dofs));
+          fv[FEValuesExtractors::Scalar(0)].get_function_values(phase, phi);
+          fv_c.get_function_values(this->field, c);
+          const std::size_t first = cell->active_cell_index() * nq;
+          for (unsigned int k = 0; k < nq; ++k)
+            growth[first + k] = growth_density(alpha, phi[k], c[k]);
+        }
+  }
+
+  template <int dim>
+  NutrientGrowth<dim>::NutrientGrowth(const SceneParameters          &p,
+                                      phase_field::CahnHilliard<dim> &ch)
+      : ch(ch)
+      , nutrient(ch.get_triangulation(),
+                 p.biology,
+                 p.nutrient,
+                 p.geometry.axisymmetric(),
+                 {phase_field::boundary::outer_wall},
+                 ch.get_dof_handler().get_fe().degree)
+  {
+  }
+
+  template <int dim>
+  void
+  NutrientGrowth<dim>::prepare(StepContext<dim> &step)
+  {
+    if (needs_setup)
+      {
+        nutrient.setup();
+        needs_setup = false;
+      }
+    const auto &dofs  = ch.get_dof_handler();
+    const auto &phase = ch.current_solution();
+    nutrient.solve(dofs, phase, 0);
+    std::vector<double> growth;
+    nutrient.growth_at(dofs, phase, ch.cell_quadrature(), growth);
+    pending      = step.dt * ch.integrate_source(growth);
+    auto &source = step.source();
+    for (std::size_t k = 0; k < growth.size(); ++k)
+      source[k] += growth[k];
+  }
+
+  template <int dim>
+  void
+  NutrientGrowth<dim>::accept()
+  {
+    grown += pending;
+    pending = 0;
+  }
+
+  template <int dim>
+  void
+  NutrientGrowth<dim>::reject()
+  {
+    pending = 0;
   }
 
   template class NutrientSolver<2>;
   template class NutrientSolver<3>;
+  template class NutrientGrowth<2>;
+  template class NutrientGrowth<3>;
 } // namespace livebridge

@@ -7,12 +7,15 @@ file(GLOB LIVEBRIDGE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 add_executable(livebridge_tests ${LIVEBRIDGE_TEST_SOURCES}
   ${CMAKE_CURRENT_SOURCE_DIR}/phase_field/gtest_mpi_main.cc)
 target_link_libraries(livebridge_tests livebridge_core GTest::gtest)
+target_compile_definitions(livebridge_tests PRIVATE
+  LIVEBRIDGE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 deal_ii_setup_target(livebridge_tests)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   target_compile_options(livebridge_tests PRIVATE -g0)
 endif()
 gtest_discover_tests(livebridge_tests
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+  PROPERTIES LABELS "unit;fast"
   DISCOVERY_TIMEOUT 60)
 
 add_test(NAME cli_bad_input
@@ -23,8 +26,9 @@ add_test(NAME cli_bad_input
 add_test(NAME parameter_docs
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_parameter_docs.sh
           $<TARGET_FILE:livebridge> ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli_bad_input parameter_docs PROPERTIES LABELS "cli;fast")
 
-# Phase-field core (issue 3): GoogleTest with an MPI-initialising main, so
+# Phase-field core: GoogleTest with an MPI-initialising main, so
 # the same executable also runs under mpirun.
 file(GLOB LIVEBRIDGE_PF_TEST_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/phase_field/test_*.cc)
@@ -33,6 +37,7 @@ add_executable(livebridge_pf_tests ${LIVEBRIDGE_PF_TEST_SOURCES}
 target_link_libraries(livebridge_pf_tests livebridge_core GTest::gtest)
 # meshes/*.geo are meshed at build time into ${CMAKE_BINARY_DIR}/meshes
 target_compile_definitions(livebridge_pf_tests PRIVATE
+  LIVEBRIDGE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   LIVEBRIDGE_MESH_DIR="${CMAKE_BINARY_DIR}/meshes")
 if(TARGET meshes)
   add_dependencies(livebridge_pf_tests meshes)
@@ -44,8 +49,24 @@ endif()
 gtest_discover_tests(livebridge_pf_tests
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
   TEST_PREFIX "pf."
+  PROPERTIES LABELS "phasefield;slow"
   DISCOVERY_TIMEOUT 60)
 add_test(NAME pf.np2_equals_np1
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/phase_field/np2_equals_np1.sh
-          $<TARGET_FILE:livebridge> ${CMAKE_SOURCE_DIR}
+          ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:livebridge> ${CMAKE_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/output/np2_equals_np1
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(pf.np2_equals_np1 PROPERTIES
+  LABELS "phasefield;fast" PROCESSORS 2)
+
+# Sources formatted as .clang-format says.
+find_program(CLANG_FORMAT_EXECUTABLE clang-format)
+if(CLANG_FORMAT_EXECUTABLE)
+  add_test(NAME clang_format
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh
+            ${CLANG_FORMAT_EXECUTABLE} ${CMAKE_SOURCE_DIR})
+  set_tests_properties(clang_format PROPERTIES LABELS "style;fast")
+endif()
+
+# Gold-output regression tests of the scenes.
+add_subdirectory(gold)

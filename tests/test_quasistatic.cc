@@ -46,8 +46,7 @@ namespace
   std::string
   scratch_directory(const std::string &name)
   {
-    const auto dir =
-      std::filesystem::temp_directory_path() / ("livebridge_test_" + name);
+    const auto dir = std::filesystem::current_path() / "output" / name;
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     return dir.string();

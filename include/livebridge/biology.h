@@ -8,7 +8,7 @@ namespace livebridge
    * Cell biology shared by all model levels: growth in a proliferating rim
    * of depth lambda at rate alpha = 1/t_d, and loss of cells to monolayer
    * films of thickness h that spread on each plate at speed v_s(t).
-   * Units: µm and h. Defaults are the paper's values (DESIGN.md §2.1).
+   * Units: µm and h. Defaults are the paper's values (docs/model.md §1.1).
    */
   struct BiologyParameters
   {

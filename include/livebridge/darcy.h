@@ -4,6 +4,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <livebridge/coupling_term.h>
 #include <livebridge/mechanics.h>
 #include <livebridge/scalar_field.h>
 
@@ -11,6 +12,8 @@
 
 namespace livebridge
 {
+  class SceneParameters;
+
   /** Parameters of the tissue flow ("Flow" section). */
   struct DarcyParameters
   {
@@ -34,7 +37,7 @@ namespace livebridge
   };
 
   /**
-   * Darcy flow of the tissue-medium mixture (DESIGN.md §3):
+   * Darcy flow of the tissue-medium mixture (docs/model.md §3.2):
    *   u = -K (grad p - mu grad phi),   div u = Gamma,
    * with u.n = 0 on the plates (natural), p = 0 on the far boundary. The
    * pressure solves
@@ -104,11 +107,6 @@ namespace livebridge
              bool                                 korteweg,
              std::vector<dealii::Tensor<1, dim>> &u) const;
 
-    /** Net outflow int u.n over the far boundary [µm^3/h] (2 pi incl.). */
-    double
-    boundary_outflow(const dealii::DoFHandler<dim> &phase_dof,
-                     const Vector                  &phase) const;
-
     const Vector &
     pressure() const
     {
@@ -126,5 +124,39 @@ namespace livebridge
       bool korteweg);
 
     const double K;
+  };
+  /**
+   * Darcy flow of the tissue as a coupling term of the living bridge
+   * (Model/Flow = darcy): once growth and films have set the source, it
+   * solves the pressure with div u = Gamma - s_film on phi^n, mu^n and sets
+   * the advecting velocity u = -K (grad p - mu grad phi) (the Korteweg part
+   * only with Flow/Korteweg). Parameters: the Flow section and
+   * Mechanics/Viscosity (through the permeability K).
+   */
+  template <int dim>
+  class DarcyFlow : public CouplingTerm<dim>
+  {
+  public:
+    DarcyFlow(const SceneParameters          &parameters,
+              phase_field::CahnHilliard<dim> &ch);
+
+    std::string
+    name() const override
+    {
+      return "darcy flow";
+    }
+    void
+    prepare(StepContext<dim> &step) override;
+    void
+    mesh_changed() override
+    {
+      needs_setup = true;
+    }
+
+  private:
+    phase_field::CahnHilliard<dim> &ch;
+    DarcySolver<dim>                darcy;
+    const bool                      korteweg;
+    bool                            needs_setup = true;
   };
 } // namespace livebridge

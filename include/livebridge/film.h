@@ -70,7 +70,7 @@ namespace livebridge
 
   /**
    * The active spreading film on one plate of an axisymmetric scene: the
-   * monolayer density rho(r, t) in [0, 1] obeys (DESIGN.md §3)
+   * monolayer density rho(r, t) in [0, 1] obeys (docs/model.md §3.3)
    *   d_t rho + (1/r) d_r (r rho v_s) = D_f (1/r) d_r (r d_r rho)
    *                                     + alpha rho (1 - rho),
    * with rho = 1 under the bridge foot (r <= r_root), i.e. the film is
@@ -122,8 +122,8 @@ namespace livebridge
     }
     /**
      * Leading edge of the film [µm]: the outermost crossing of
-     * rho = edge_density. This is R_film. The rho = 1/2 contour of
-     * DESIGN.md §5 is not used: the outward flow dilutes rho like
+     * rho = edge_density. This is R_film. A rho = 1/2 contour is not
+     * used: the outward flow dilutes rho like
      * r_root/r, so near the bridge the density at the edge drops below 1/2
      * and that contour lags the cells' edge (docs/model.md, §3).
      */

@@ -3,12 +3,15 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <livebridge/biology.h>
+#include <livebridge/coupling_term.h>
 #include <livebridge/scalar_field.h>
 
 #include <set>
 
 namespace livebridge
 {
+  class SceneParameters;
+
   /** Parameters of the nutrient field ("Nutrient" section). */
   struct NutrientParameters
   {
@@ -20,7 +23,7 @@ namespace livebridge
   };
 
   /**
-   * Quasi-static nutrient and the growth it allows (DESIGN.md §3):
+   * Quasi-static nutrient and the growth it allows (docs/model.md §3):
    *   0 = div(D(phi) grad c) - phi c / lambda^2   in the domain,
    *   D(phi) = beta / (beta phi + 1 - phi), the harmonic mixture (beta:
    * Nutrient/Medium diffusivity ratio; the stirred medium resupplies nutrient
@@ -30,7 +33,8 @@ namespace livebridge
    *   d_n c = 0                        on the plates (and the axis),
    * so c decays over the penetration length lambda (Biology/Proliferation
    * depth) inside the tissue, and the growth source is
-   *   Gamma = alpha phi c,   alpha = 1/t_d.
+   *   Gamma = alpha s^2 (3 - 2 s) c,   alpha = 1/t_d,
+   * s = phi clamped to [0, 1] (growth_density).
    * For a bridge of radius R >> lambda, int Gamma = alpha 2 pi R b lambda:
    * the cylinder model's growth term. Dimension-templated; with
    * @p axisymmetric (dim = 2) every integral is r-weighted and reported
@@ -65,7 +69,20 @@ namespace livebridge
           unsigned int                   component,
           const dealii::Function<dim>   *source = nullptr);
 
-    /** int alpha phi c dV [µm^3/h] (with 2 pi in axisymmetric mode). */
+    /** The growth law: Gamma [1/h] at tissue fraction phi and nutrient c,
+     *  alpha s^2 (3 - 2 s) max(c, 0), s = phi clamped to [0, 1]. */
+    static double
+    growth_density(double alpha, double phi, double c);
+
+    /** Gamma at the points of @p quadrature of every locally owned cell of
+     *  @p phase_dof, indexed by active_cell_index() * n_q + q. */
+    void
+    growth_at(const dealii::DoFHandler<dim> &phase_dof,
+              const Vector                  &phase,
+              const dealii::Quadrature<dim> &quadrature,
+              std::vector<double>           &growth) const;
+
+    /** int Gamma dV [µm^3/h] (with 2 pi in axisymmetric mode). */
     double
     total_growth_rate(const dealii::DoFHandler<dim> &phase_dof,
                       const Vector                  &phase,
@@ -81,5 +98,50 @@ namespace livebridge
   private:
     const BiologyParameters  biology;
     const NutrientParameters parameters;
+  };
+
+  /**
+   * Growth in the nutrient-rich rim as a coupling term of the living bridge
+   * (Biology/Growth): before a phase-field step it solves the quasi-static
+   * nutrient on phi^n and adds the growth source Gamma of
+   * NutrientSolver::growth_density to the step's source; an accepted step
+   * books dt int Gamma as grown volume. Parameters: the Biology section
+   * (Doubling time, Proliferation depth) and the Nutrient section.
+   */
+  template <int dim>
+  class NutrientGrowth : public CouplingTerm<dim>
+  {
+  public:
+    NutrientGrowth(const SceneParameters          &parameters,
+                   phase_field::CahnHilliard<dim> &ch);
+
+    std::string
+    name() const override
+    {
+      return "nutrient growth";
+    }
+    void
+    prepare(StepContext<dim> &step) override;
+    void
+    accept() override;
+    void
+    reject() override;
+    void
+    mesh_changed() override
+    {
+      needs_setup = true;
+    }
+    void
+    add_books(CouplingBooks &books) const override
+    {
+      books.grown_volume += grown;
+    }
+
+  private:
+    phase_field::CahnHilliard<dim> &ch;
+    NutrientSolver<dim>             nutrient;
+    bool                            needs_setup = true;
+    /** Volume grown in accepted steps, and in the prepared one [µm^3]. */
+    double grown = 0, pending = 0;
   };
 } // namespace livebridge

@@ -11,7 +11,7 @@
 namespace livebridge
 {
   /**
-   * The active spreading film on one plate of a 3D scene (DESIGN.md §3): the
+   * The active spreading film on one plate of a 3D scene (docs/model.md §3.3): the
    * monolayer density rho(x, y, t) in [0, 1] on the plate obeys
    *   d_t rho + div(rho v) = D_f Lap rho + alpha rho (1 - rho),
    * |v| = v_s pointing away from the bridge foot (the plate area the bridge

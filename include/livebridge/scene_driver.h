@@ -28,7 +28,7 @@ namespace livebridge
                         const std::string     &output_directory);
 
   /**
-   * Write summary.json (DESIGN.md §5) from a finished run.
+   * Write summary.json (docs/model.md §4.3) from a finished run.
    */
   void
   write_summary(const SceneParameters               &parameters,

@@ -16,7 +16,7 @@
 
 namespace livebridge
 {
-  /** Which level of fidelity solves the scene (DESIGN.md §2). */
+  /** Which level of fidelity solves the scene (docs/model.md §1.2). */
   struct ModelParameters
   {
     /** ode | quasistatic | phasefield */

@@ -109,8 +109,9 @@ namespace livebridge
     {
       a0 = k.a0;
       // a c = 1/a0 and a M_ref = c kappa balance the two factors of S~
-      const double m_ref = k.mobility + k.tissue_mobility;
-      const double a     = std::sqrt(k.kappa / (a0 * m_ref));
+      const double m_ref = k.mobility.constant + k.mobility.tissue;
+      const double kappa = k.energy->gradient_coefficient();
+      const double a     = std::sqrt(kappa / (a0 * m_ref));
       const double c     = 1.0 / (a0 * a);
 
       mass                            = 0;
@@ -153,11 +154,8 @@ namespace livebridge
               {
                 const double w =
                   (axisymmetric ? fv.quadrature_point(q)[0] : 1.0) * fv.JxW(q);
-                const double s =
-                  std::clamp((phi_old[q] - k.c_alpha) / (k.c_beta - k.c_alpha),
-                             0.0,
-                             1.0);
-                const double mobility = k.mobility + k.tissue_mobility * s * s;
+                const double mobility =
+                  k.mobility.at_fraction(k.energy->tissue_fraction(phi_old[q]));
                 const double curvature =
                   k.bulk_curvature ? std::max(0.0, k.bulk_curvature(phi_old[q]))
                                    : 0.0;
@@ -171,7 +169,7 @@ namespace livebridge
                       cell_mass(i, j) += m;
                       cell_mobility(i, j) += m + a * mobility * g;
                       cell_gradient(i, j) +=
-                        m + c * (k.kappa * g + curvature * m);
+                        m + c * (kappa * g + curvature * m);
                     }
               }
             if (k.wall_curvature)

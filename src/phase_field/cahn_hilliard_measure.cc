@@ -86,8 +86,9 @@ namespace livebridge
       std::vector<Tensor<1, dim>>      grad(quadrature.size());
       std::vector<double>              fphi(face_quadrature.size());
       const FEValuesExtractors::Scalar phi_x(0);
-      const double ca = settings.c_alpha, cb = settings.c_beta;
-      double       F = 0;
+      const FreeEnergy                &e     = *settings.energy;
+      const double                     kappa = e.gradient_coefficient();
+      double                           F     = 0;
       for (const auto &cell : dof_handler.active_cell_iterators())
         if (cell->is_locally_owned())
           {
@@ -96,12 +97,10 @@ namespace livebridge
             fe_values[phi_x].get_function_gradients(solution, grad);
             for (unsigned int q = 0; q < quadrature.size(); ++q)
               {
-                const double a = (phi[q] - ca) * (cb - phi[q]);
-                F += (settings.A * a * a +
-                      0.5 * settings.kappa * grad[q].norm_square()) *
+                F += (e.bulk(phi[q]) + 0.5 * kappa * grad[q].norm_square()) *
                      weight(fe_values.quadrature_point(q)) * fe_values.JxW(q);
               }
-            if (settings.wetting)
+            if (e.has_wall_energy())
               for (const auto f : cell->face_indices())
                 if (cell->face(f)->at_boundary() &&
                     (cell->face(f)->boundary_id() == boundary::bottom_plate ||
@@ -111,9 +110,8 @@ namespace livebridge
                     fe_face[phi_x].get_function_values(solution, fphi);
                     for (unsigned int q = 0; q < face_quadrature.size(); ++q)
                       {
-                        const double s = (fphi[q] - ca) / (cb - ca);
-                        F += -settings.sigma * settings.cos_theta * s * s *
-                             (3 - 2 * s) * weight(fe_face.quadrature_point(q)) *
+                        F += e.wall(fphi[q]) *
+                             weight(fe_face.quadrature_point(q)) *
                              fe_face.JxW(q);
                       }
                   }
@@ -165,38 +163,31 @@ namespace livebridge
 
     template <int dim>
     double
-    CahnHilliard<dim>::max_deviation_from_extrapolation(
-      const double dt,
-      const double dt_old) const
+    CahnHilliard<dim>::max_deviation_from(const Extrapolation &e) const
     {
       double m = 0;
-      for_owned_phi_dofs(dof_handler, locally_owned, [&](const auto i) {
-        const double pred =
-          old_solution[i] +
-          (has_older ? dt / dt_old * (old_solution[i] - older_solution[i])
-                     : 0.0);
-        m = std::max(m, std::abs(solution[i] - pred));
-      });
-      return Utilities::MPI::max(m, mpi_communicator);
-    }
-
-    template <int dim>
-    double
-    CahnHilliard<dim>::max_deviation_from_quadratic_extrapolation(
-      const double dt,
-      const double dt1,
-      const double dt2) const
-    {
-      // Lagrange weights of t_n, t_{n-1}, t_{n-2} at t_{n+1}
-      const double l0 = (dt + dt1) * (dt + dt1 + dt2) / (dt1 * (dt1 + dt2));
-      const double l1 = -dt * (dt + dt1 + dt2) / (dt1 * dt2);
-      const double l2 = dt * (dt + dt1) / ((dt1 + dt2) * dt2);
-      double       m  = 0;
-      for_owned_phi_dofs(dof_handler, locally_owned, [&](const auto i) {
-        const double pred = l0 * old_solution[i] + l1 * older_solution[i] +
-                            l2 * oldest_solution[i];
-        m = std::max(m, std::abs(solution[i] - pred));
-      });
+      if (e.order == 2)
+        {
+          // Lagrange weights of t_n, t_{n-1}, t_{n-2} at t_{n+1}
+          const double dt = e.dt, dt1 = e.dt1, dt2 = e.dt2;
+          const double l0 = (dt + dt1) * (dt + dt1 + dt2) / (dt1 * (dt1 + dt2));
+          const double l1 = -dt * (dt + dt1 + dt2) / (dt1 * dt2);
+          const double l2 = dt * (dt + dt1) / ((dt1 + dt2) * dt2);
+          for_owned_phi_dofs(dof_handler, locally_owned, [&](const auto i) {
+            const double pred = l0 * old_solution[i] + l1 * older_solution[i] +
+                                l2 * oldest_solution[i];
+            m = std::max(m, std::abs(solution[i] - pred));
+          });
+        }
+      else
+        for_owned_phi_dofs(dof_handler, locally_owned, [&](const auto i) {
+          const double pred =
+            old_solution[i] +
+            (e.order == 1 && has_older
+               ? e.dt / e.dt1 * (old_solution[i] - older_solution[i])
+               : 0.0);
+          m = std::max(m, std::abs(solution[i] - pred));
+        });
       return Utilities::MPI::max(m, mpi_communicator);
     }
 
@@ -335,8 +326,9 @@ namespace livebridge
     CahnHilliard<dim>::shape_measures() const
     {
       ShapeMeasures m;
-      const double  level = 0.5 * (settings.c_alpha + settings.c_beta);
-      const double  b     = settings.plate_gap;
+      const double  level =
+        0.5 * (settings.energy->c_alpha() + settings.energy->c_beta());
+      const double b = settings.plate_gap;
       if constexpr (dim == 2)
         {
           const Contour2D     c = extract_contour(dof_handler, solution, level);

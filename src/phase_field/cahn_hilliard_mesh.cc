@@ -256,7 +256,8 @@ namespace livebridge
       // Interface band: max over the cell's support points of the scaled
       // (phi-ca)(cb-phi), or phi - 1/2 changing sign over them; refine it to
       // max_level, coarsen the rest.
-      const double          ca = settings.c_alpha, cb = settings.c_beta;
+      const double ca             = settings.energy->c_alpha(),
+                   cb             = settings.energy->c_beta();
       const double          scale = 1.0 / ((cb - ca) * (cb - ca));
       const Quadrature<dim> support(
         fe.base_element(0).get_unit_support_points());
@@ -346,7 +347,8 @@ namespace livebridge
         const double V_after = volume_of(ghosted);
         if (V == V_after)
           return;
-        const double             ca = settings.c_alpha, cb = settings.c_beta;
+        const double ca = settings.energy->c_alpha(),
+                     cb = settings.energy->c_beta();
         Vector                   g(locally_owned, mpi_communicator);
         const std::vector<bool> &is_phi = owned_dof_is_phi;
         for (unsigned int k = 0; k < is_phi.size(); ++k)

@@ -28,80 +28,22 @@ namespace livebridge
   {
     using namespace dealii;
 
-    /**
-     * Pointwise pieces of the split free energy. With m = (ca+cb)/2,
-     * d = (cb-ca)/2 and psi = phi - m, f = A (psi^4 - 2 d^2 psi^2 + d^4):
-     * the convex part A psi^4 is implicit, the concave -2 A d^2 psi^2
-     * explicit. The wetting energy f_w(s), s = (phi-ca)/(cb-ca), gets the
-     * stabiliser S psi^2/2 (convex part f_w + S psi^2/2 implicit,
-     * -S psi^2/2 explicit), S = 3 sigma |cos theta| / d^2, which makes the
-     * implicit part convex for s in [-1/2, 3/2]. Without splitting
-     * (fully implicit backward Euler) f' and f_w' are taken at phi^{n+1}.
-     */
-    struct SplitEnergy
-    {
-      explicit SplitEnergy(const CahnHilliardSettings &s)
-          : split(s.convex_splitting)
-          , A(s.A)
-          , m(0.5 * (s.c_alpha + s.c_beta))
-          , d(0.5 * (s.c_beta - s.c_alpha))
-          , wet(s.wetting ? s.sigma * s.cos_theta : 0.0)
-          , S(s.wetting && s.convex_splitting
-                ? 3.0 * std::abs(s.sigma * s.cos_theta) / (d * d)
-                : 0.0)
-      {
-      }
-      // bulk
-      double
-      implicit_derivative(const double phi) const
-      {
-        const double psi = phi - m;
-        return 4 * A * psi * psi * psi - (split ? 0.0 : 4 * A * d * d * psi);
-      }
-      double
-      implicit_second(const double phi) const
-      {
-        const double psi = phi - m;
-        return 12 * A * psi * psi - (split ? 0.0 : 4 * A * d * d);
-      }
-      double
-      explicit_derivative(const double phi_old) const
-      {
-        return split ? 4 * A * d * d * (phi_old - m) : 0.0;
-      }
-      // wetting, s = (psi + d) / (2 d)
-      double
-      wall_implicit_derivative(const double phi) const
-      {
-        const double s = (phi - m + d) / (2 * d);
-        return -wet * 6 * s * (1 - s) / (2 * d) + S * (phi - m);
-      }
-      double
-      wall_implicit_second(const double phi) const
-      {
-        const double s = (phi - m + d) / (2 * d);
-        return -wet * 6 * (1 - 2 * s) / (4 * d * d) + S;
-      }
-      double
-      wall_explicit_derivative(const double phi_old) const
-      {
-        return S * (phi_old - m);
-      }
-      const bool   split;
-      const double A, m, d, wet, S;
-    };
-
     template <int dim>
     void
     CahnHilliard<dim>::assemble_newton_system(const double dt)
     {
-      system_matrix = 0;
-      system_rhs    = 0;
-      const SplitEnergy e(settings);
-      const double      M0 = settings.mobility, kappa = settings.kappa;
-      const double      friction = settings.contact_line_mobility > 0
-                                     ? 1.0 / (settings.contact_line_mobility * dt)
-                                     : 0.0;
+      system_matrix           = 0;
+      system_rhs              = 0;
+      const FreeEnergy &e     = *settings.energy;
+      const Mobility   &M_of  = settings.mobility;
+      const double      kappa = e.gradient_coefficient();
+      const bool        split = split_energy;
+      // convex splitting: f_w + S psi^2/2 implicit, -S psi^2/2 explicit
+      const double S        = split ? e.wall_stabiliser() : 0.0;
+      const double m        = 0.5 * (e.c_alpha() + e.c_beta());
+      const double friction = settings.contact_line_mobility > 0
+                                ? 1.0 / (settings.contact_line_mobility * dt)
+                                : 0.0;
 
       const QGauss<dim - 1>                face_quadrature(fe.degree + 2);
       FEValues<dim>                        fe_values(fe,
@@ -119,12 +61,11 @@ namespace livebridge
       dealii::Vector<double>               cell_rhs(n);
       std::vector<types::global_dof_index> dofs(n);
       std::vector<double> phi(nq), phi_old(nq), phi_older(nq), mu(nq);
-      // d phi/dt = a0 phi^{n+1} + a1 phi^n + a2 phi^{n-1}: backward Euler, or
-      // variable-step BDF2 with omega = dt/dt_old (step())
-      const double                om = bdf2_ratio;
-      const double                a0 = time_coefficient(dt);
-      const double                a1 = om > 0 ? -(1 + om) / dt : -1 / dt;
-      const double                a2 = om > 0 ? om * om / ((1 + om) * dt) : 0.0;
+      // d phi/dt = a0 phi^{n+1} + a1 phi^n + a2 phi^{n-1} (the scheme's)
+      const double                a0           = time_derivative.a0;
+      const double                a1           = time_derivative.a1;
+      const double                a2           = time_derivative.a2;
+      const bool                  three_levels = a2 != 0;
       std::vector<Tensor<1, dim>> grad_phi(nq), grad_mu(nq);
       std::vector<double>         sv(n), sc(n);
       std::vector<Tensor<1, dim>> sgv(n), sgc(n);
@@ -146,7 +87,7 @@ namespace livebridge
             fe_values.reinit(cell);
             fe_values[phi_x].get_function_values(solution, phi);
             fe_values[phi_x].get_function_values(old_solution, phi_old);
-            if (om > 0)
+            if (three_levels)
               fe_values[phi_x].get_function_values(older_solution, phi_older);
             fe_values[phi_x].get_function_gradients(solution, grad_phi);
             fe_values[mu_x].get_function_values(solution, mu);
@@ -160,23 +101,23 @@ namespace livebridge
                 const double      g_mu  = source_mu ? source_mu(x) : 0.0;
                 const double      rate  = a0 * phi[q] +
                                     a1 * transport.old_mass_scale * phi_old[q] +
-                                    (om > 0 ? a2 * phi_older[q] : 0.0);
+                                    (three_levels ? a2 * phi_older[q] : 0.0);
                 // transport: explicit source, advection of phi^{n+1}
                 const double source =
                   transport.source.empty() ? 0.0 : transport.source[first + q];
-                const Tensor<1, dim> v      = transport.velocity.empty()
-                                                ? Tensor<1, dim>()
-                                                : transport.velocity[first + q];
-                const double         fprime = e.implicit_derivative(phi[q]) -
-                                      e.explicit_derivative(phi_old[q]);
-                const double f2 = e.implicit_second(phi[q]);
+                const Tensor<1, dim> v = transport.velocity.empty()
+                                           ? Tensor<1, dim>()
+                                           : transport.velocity[first + q];
+                // f' at phi^{n+1}, or split: convex part at phi^{n+1},
+                // concave part at phi^n
+                const double fprime = split ? e.convex_derivative(phi[q]) +
+                                                e.concave_derivative(phi_old[q])
+                                            : e.bulk_derivative(phi[q]);
+                const double f2 =
+                  split ? e.convex_second(phi[q]) : e.bulk_second(phi[q]);
                 // mobility lagged in phi (linear in mu^{n+1}, energy stable)
-                const double s_old =
-                  std::clamp((phi_old[q] - settings.c_alpha) /
-                               (settings.c_beta - settings.c_alpha),
-                             0.0,
-                             1.0);
-                const double M = M0 + settings.tissue_mobility * s_old * s_old;
+                const double M =
+                  M_of.at_fraction(e.tissue_fraction(phi_old[q]));
                 // shape values and gradients at q, evaluated once; FE_Q x
                 // FE_Q is primitive, so shape k is nonzero only in its own
                 // component and sv/sgv (phi) or sc/sgc (mu) is zero
@@ -229,7 +170,7 @@ namespace livebridge
                       }
                   }
               }
-            if (settings.wetting || friction > 0)
+            if (e.has_wall_energy() || friction > 0)
               for (const auto f : cell->face_indices())
                 if (cell->face(f)->at_boundary() &&
                     (cell->face(f)->boundary_id() == boundary::bottom_plate ||
@@ -243,11 +184,11 @@ namespace livebridge
                         const double w =
                           weight(fe_face.quadrature_point(q)) * fe_face.JxW(q);
                         const double r_wall =
-                          e.wall_implicit_derivative(fphi[q]) -
-                          e.wall_explicit_derivative(fphi_old[q]) +
+                          (e.wall_derivative(fphi[q]) + S * (fphi[q] - m)) -
+                          S * (fphi_old[q] - m) +
                           friction * (fphi[q] - fphi_old[q]);
                         const double d_wall =
-                          e.wall_implicit_second(fphi[q]) + friction;
+                          e.wall_second(fphi[q]) + S + friction;
                         for (unsigned int i = 0; i < n; ++i)
                           {
                             const double ci = fe_face[mu_x].value(i, q);
@@ -413,22 +354,29 @@ namespace livebridge
 
     template <int dim>
     StepInfo
-    CahnHilliard<dim>::step(const double dt,
-                            const double dt_old,
-                            const double dt_older)
+    CahnHilliard<dim>::step(const double dt)
+    {
+      return step(dt, *create_time_scheme(settings.scheme));
+    }
+
+    template <int dim>
+    StepInfo
+    CahnHilliard<dim>::step(const double dt, const TimeScheme &scheme)
     {
       oldest_solution = older_solution;
       older_solution  = old_solution;
       old_solution    = solution;
-      bdf2_ratio = settings.bdf2 && dt_old > 0 && has_older ? dt / dt_old : 0.0;
+      time_derivative = scheme.time_derivative(dt);
+      split_energy    = scheme.splits_energy();
       StepInfo info;
       Vector   u(locally_owned, mpi_communicator),
         du(locally_owned, mpi_communicator);
-      u = solution;
-      if (dt_older > 0 && dt_old > 0 && has_older)
+      u                     = solution;
+      const Extrapolation e = scheme.predictor(dt);
+      if (e.order == 2 && has_older)
         {
           // quadratic predictor through phi^n, phi^{n-1}, phi^{n-2}
-          const double d1 = dt_old, d2 = dt_older;
+          const double d1 = e.dt1, d2 = e.dt2;
           Vector       older_owned(locally_owned, mpi_communicator);
           u *= (dt + d1) * (dt + d1 + d2) / (d1 * (d1 + d2));
           older_owned = older_solution;
@@ -437,45 +385,41 @@ namespace livebridge
           u.add(dt * (dt + d1) / ((d1 + d2) * d2), older_owned);
           solution = u;
         }
-      else if (dt_old > 0 && has_older)
+      else if (e.order == 1 && has_older)
         {
           // predictor: u = phi^n + dt/dt_old (phi^n - phi^{n-1})
           Vector older_owned(locally_owned, mpi_communicator);
           older_owned = older_solution;
           du          = old_solution;
           du.add(-1.0, older_owned);
-          u.add(dt / dt_old, du);
+          u.add(dt / e.dt1, du);
           solution = u;
         }
       if (block_preconditioner)
         {
           typename BlockPreconditioner<dim>::Coefficients k;
-          k.a0              = time_coefficient(dt);
-          k.mobility        = settings.mobility;
-          k.tissue_mobility = settings.tissue_mobility;
-          k.kappa           = settings.kappa;
-          k.c_alpha         = settings.c_alpha;
-          k.c_beta          = settings.c_beta;
-          const SplitEnergy e(settings);
-          k.bulk_curvature = [e](const double phi) {
-            return e.implicit_second(phi);
+          const FreeEnergy &energy = *settings.energy;
+          const bool        split  = split_energy;
+          k.a0                     = time_derivative.a0;
+          k.mobility               = settings.mobility;
+          k.energy                 = settings.energy;
+          k.bulk_curvature         = [&energy, split](const double phi) {
+            return split ? energy.convex_second(phi) : energy.bulk_second(phi);
           };
           const double friction =
             settings.contact_line_mobility > 0
               ? 1.0 / (settings.contact_line_mobility * dt)
               : 0.0;
-          if (settings.wetting || friction > 0)
-            k.wall_curvature = [e, friction](const double phi) {
-              return e.wall_implicit_second(phi) + friction;
+          const double S = split ? energy.wall_stabiliser() : 0.0;
+          if (energy.has_wall_energy() || friction > 0)
+            k.wall_curvature = [&energy, S, friction](const double phi) {
+              return energy.wall_second(phi) + S + friction;
             };
           block_preconditioner->update(k, old_solution);
         }
-      const double scale = settings.c_beta - settings.c_alpha;
-      const FEValuesExtractors::Scalar phi_x(0);
-      const ComponentMask              phi_mask = fe.component_mask(phi_x);
+      const double scale = settings.energy->phase_scale();
       // owned DoFs of phi, for the update norm
       const std::vector<bool> &is_phi = owned_dof_is_phi;
-      (void)phi_mask;
       for (unsigned int it = 0; it < settings.max_newton; ++it)
         {
           Timer timer;

@@ -1,9 +1,28 @@
+#include <livebridge/phase_field/free_energy.h>
+#include <livebridge/phase_field/initial_shape.h>
 #include <livebridge/phase_field/parameters.h>
+#include <livebridge/phase_field/time_scheme.h>
+
+#include <string>
+#include <vector>
 
 namespace livebridge
 {
   namespace phase_field
   {
+    namespace
+    {
+      /** "a|b|c" for a Patterns::Selection. */
+      std::string
+      selection(const std::vector<std::string> &names)
+      {
+        std::string s;
+        for (const auto &name : names)
+          s += (s.empty() ? "" : "|") + name;
+        return s;
+      }
+    } // namespace
+
     void
     PhaseFieldParameters::declare(dealii::ParameterHandler &prm)
     {
@@ -19,7 +38,7 @@ namespace livebridge
         "angle, eps = 'Interface width' (1-D profile (1+tanh(x/eps))/2 of "
         "tension sigma). 'double well': f = A (phi-c_alpha)^2 (c_beta-phi)^2, "
         "gradient coefficient kappa, no wetting energy (community benchmarks).",
-        Patterns::Selection("tissue|double well"));
+        Patterns::Selection(selection(free_energy_names())));
       prm.add_parameter("Interface width",
                         interface_width,
                         "[µm] eps of the tissue free energy: the interface "
@@ -115,7 +134,7 @@ namespace livebridge
         "adapted as (Tolerance/error)^(1/3), step ratio at most 2; the "
         "free-energy check is kept (contact-line friction stays backward "
         "Euler). See docs/numerics.md.",
-        Patterns::Selection("implicit|convex splitting|bdf2"));
+        Patterns::Selection(selection(time_scheme_names())));
       prm.add_parameter("Initial time step",
                         initial_dt,
                         "[h] First time step (then error-controlled).",
@@ -147,14 +166,15 @@ namespace livebridge
         Patterns::Double(1e-8, 1.0));
       prm.add_parameter("Newton tolerance",
                         newton_tolerance,
-                        "[-] Newton stops when the residual l2 norm falls "
-                        "below this times its initial value (and the update "
-                        "below it in max norm). Range 1e-14-1e-3.",
+                        "[-] Newton stops when its update of phi is below "
+                        "this times c_beta - c_alpha in max norm. Range "
+                        "1e-14-1e-3.",
                         Patterns::Double(1e-14, 1e-3));
       prm.add_parameter("Maximum Newton iterations",
                         max_newton,
                         "[-] A step whose Newton iteration has not converged "
-                        "after this many iterations is cut in half.",
+                        "after this many iterations is retried with a "
+                        "quarter of the step.",
                         Patterns::Integer(1, 100));
       prm.add_parameter(
         "Steady state change",
@@ -188,8 +208,9 @@ namespace livebridge
         mesh_file,
         "Coarse mesh in gmsh ASCII .msh format (quads/hexes) with boundary "
         "ids 1 = bottom plate (z = -b/2), 2 = top plate (z = +b/2), "
-        "3 = outer wall, 4 = axis (or symmetry plane); relative paths are "
-        "taken from the working directory. Empty: a GridGenerator slab "
+        "3 = outer wall, 4 = axis (or symmetry plane); a relative path is "
+        "taken from the working directory, else from the parameter file's "
+        "directory. Empty: a GridGenerator slab "
         "[0,R]x[-b/2,b/2] (axisymmetric), [-R,R]x[-b/2,b/2] (cartesian) or "
         "the cylinder r < R, |z| < b/2 (3D), R = Geometry/Domain radius.",
         Patterns::Anything());
@@ -214,7 +235,8 @@ namespace livebridge
       prm.add_parameter("Cells per interface",
                         cells_per_interface,
                         "[-] Cells across 2 eps wanted at the interface "
-                        "(automatic Max level). At least 4.",
+                        "(automatic Max level). 4 resolves the profile; "
+                        "2-3 are coarse variants. Range 1-100.",
                         Patterns::Double(1.0, 100.0));
       prm.add_parameter("Refinement interval",
                         refinement_interval,
@@ -239,15 +261,16 @@ namespace livebridge
         shape,
         "Initial phi: 'compressed sphere' (barrel of volume 4/3 pi R0^3 "
         "between the plates: a sphere of radius Rs >= R0 cut by the plates, "
-        "Rs chosen so that the cut sphere keeps V0), 'cylinder' (radius "
-        "sqrt(V0/(pi b)), optionally perturbed by 'Perturbation'), 'sessile "
+        "Rs chosen so that the cut sphere keeps V0), 'cylinder' (mean radius "
+        "'Cylinder radius', or from V0 if 0, optionally perturbed by "
+        "'Perturbation'), 'sessile "
         "cap' (spherical cap of volume "
         "4/3 pi Rc^3, Rc = 'Cap radius', on the bottom plate with angle 'Cap "
         "angle'), 'cosine' (PFHub 1 field "
         "c0 + a (cos(0.105x)cos(0.11y) + (cos(0.13x)cos(0.087y))^2 + "
         "cos(0.025x-0.15y)cos(0.07x-0.02y)) with x, y measured from the "
         "lower left corner).",
-        Patterns::Selection("compressed sphere|cylinder|sessile cap|cosine"));
+        Patterns::Selection(selection(initial_shape_names())));
       prm.add_parameter("Perturbation",
                         perturbation,
                         "[-] Cylinder: relative amplitude a of the radius "
@@ -265,7 +288,8 @@ namespace livebridge
       prm.add_parameter("Cap angle",
                         cap_angle,
                         "[degrees] Sessile cap: contact angle of the initial "
-                        "cap (its volume is V0 = 4/3 pi R0^3). Range 10-170.",
+                        "cap (its volume is 4/3 pi Rc^3, Rc = 'Cap radius'). "
+                        "Range 10-170.",
                         Patterns::Double(10.0, 170.0));
       prm.add_parameter("Cap radius",
                         cap_radius,

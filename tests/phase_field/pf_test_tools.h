@@ -1,5 +1,5 @@
 // Shared helpers of the phase-field tests: run a verification scene with
-// overrides in a scratch directory.
+// overrides in a folder of the build tree (ctest runs the tests there).
 #pragma once
 
 #include <livebridge/phase_field/run.h>
@@ -21,8 +21,7 @@ namespace pf_test
     livebridge::SceneParameters p;
     p.read(std::string(LIVEBRIDGE_SOURCE_DIR) + "/prm/" + path, sets);
     const std::string dir =
-      (std::filesystem::temp_directory_path() / ("livebridge_pf_" + tag))
-        .string();
+      (std::filesystem::current_path() / "output" / tag).string();
     std::ostringstream log;
     return livebridge::phase_field::simulate(p, dir, log);
   }

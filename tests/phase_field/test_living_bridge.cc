@@ -1,4 +1,4 @@
-// The living bridge (issue 4), fast variants of the scenes of prm/: the
+// The living bridge, fast variants of the scenes of prm/: the
 // coupled film spreads at v_s, tissue is conserved with growth and films,
 // the cylinder limit recovers the ODE's k, moving plates conserve volume,
 // the small bridge ruptures and the run goes on, bridge.prm lasts 100 h.
@@ -156,7 +156,7 @@ TEST(LivingBridge, PlateFilm3DSpeedAndMassBalance)
 
 // small_bridge.prm at eps = 6 um, 3 cells per interface, to 12 h: it
 // ruptures (at 11.0 h with R1* = 28.2 um at the full resolution, eps = 4,
-// docs/validation.md; 10.5 h and 31.6 um here when this test was written),
+// docs/validation.md; about 10.5 h and 31.6 um at this resolution),
 // the run goes on after the rupture, the films go on spreading without a
 // foot, and tissue stays conserved through it.
 TEST(LivingBridge, SmallBridgeRupturesAndTheRunGoesOn)

@@ -1,5 +1,6 @@
 // epsilon-convergence tables of docs/verification.md (not part of ctest:
-// DISABLED_, several minutes). Run:
+// DISABLED_, several minutes); each asserts that the error shrinks as eps
+// does at 4 cells per 2 eps. Run:
 //   tests/livebridge_pf_tests --gtest_also_run_disabled_tests
 //     --gtest_filter='*Convergence*'
 // Sessile drop (45 degrees): contact-angle error against eps and cells per
@@ -17,6 +18,7 @@
 
 #include <cmath>
 #include <iomanip>
+#include <map>
 
 namespace
 {
@@ -39,7 +41,8 @@ namespace
 
 TEST(PhaseFieldConvergence, DISABLED_SessileDrop45)
 {
-  const double theta = 45;
+  const double             theta = 45;
+  std::map<double, double> error_at_4_cells; // eps -> |angle error|
   for (const auto &[eps, cells] : std::vector<std::pair<double, double>>{
          {8, 4}, {4, 4}, {2, 4}, {4, 2}, {4, 8}, {8, 8}, {2, 8}})
     {
@@ -52,18 +55,22 @@ TEST(PhaseFieldConvergence, DISABLED_SessileDrop45)
                             "Output/Interval=1e5"},
                            "conv_sessile");
       const double a = sessile_angle(out, eps);
+      if (cells == 4)
+        error_at_4_cells[eps] = std::abs(a - theta);
       std::cout << "| " << eps << " | " << cells << " | " << std::fixed
                 << std::setprecision(2) << a << " | " << a - theta << " | "
                 << out.result.steps << " | " << out.n_cells << " | "
                 << std::setprecision(1) << out.wall_seconds << " s |"
                 << std::defaultfloat << std::setprecision(6) << std::endl;
     }
+  EXPECT_LT(error_at_4_cells[2], error_at_4_cells[8]);
 }
 
 TEST(PhaseFieldConvergence, DISABLED_StaticBridge60)
 {
   const double                         b = 140, theta = 60;
   const livebridge::YoungLaplaceBridge yl(b, theta * dealii::numbers::PI / 180);
+  std::map<double, double> error_at_4_cells; // eps -> |R1 error| [µm]
   for (const auto &[eps, cells] : std::vector<std::pair<double, double>>{
          {8, 4}, {4, 4}, {2, 4}, {8, 8}, {4, 8}, {2, 8}})
     {
@@ -78,6 +85,8 @@ TEST(PhaseFieldConvergence, DISABLED_StaticBridge60)
       const auto &m = out.final_shape;
       ASSERT_TRUE(m.R1 && m.r_contact_top && m.enclosed_volume);
       const auto s = yl.solve_for_volume(*m.enclosed_volume);
+      if (cells == 4)
+        error_at_4_cells[eps] = std::abs(*m.R1 - s.R1);
       std::cout << "| " << eps << " | " << cells << " | " << std::fixed
                 << std::setprecision(3) << *m.R1 << " | " << s.R1 << " | "
                 << std::setprecision(2) << 100 * (*m.R1 / s.R1 - 1) << " % | "
@@ -90,4 +99,5 @@ TEST(PhaseFieldConvergence, DISABLED_StaticBridge60)
                 << std::setprecision(1) << out.wall_seconds << " s |"
                 << std::defaultfloat << std::setprecision(6) << std::endl;
     }
+  EXPECT_LT(error_at_4_cells[2], error_at_4_cells[8]);
 }

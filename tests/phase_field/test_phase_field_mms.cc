@@ -69,28 +69,28 @@ namespace
     s.plate_gap     = 1.0;
     s.domain_radius = 1.0;
     s.min_level = s.max_level = level;
-    s.A = 1.0, s.kappa = 0.1, s.mobility = 0.1, s.c_alpha = 0, s.c_beta = 1;
-    s.epsilon          = 0.1;
-    s.wetting          = false;
-    s.degree           = degree;
-    s.convex_splitting = split;
-    s.newton_tolerance = 1e-12;
-    s.max_newton       = 20;
+    const double A = 1.0, kappa = 0.1, M = 0.1;
+    s.energy = std::make_shared<livebridge::phase_field::GenericDoubleWell>(
+      A, kappa, 0, 1);
+    s.mobility.constant = M;
+    s.degree            = degree;
+    s.scheme            = split ? "convex splitting" : "implicit";
+    s.newton_tolerance  = 1e-12;
+    s.max_newton        = 20;
     CahnHilliard<2> ch(MPI_COMM_WORLD, s);
     ch.make_mesh();
     const double dt = 1.0;
     // cartesian: the slab is [-1,1]; the functions are even in x
     ch.source_phi = [&](const Point<2> &p) {
       return (phi_star(p) - 0.5) / dt -
-             s.mobility * 0.2 * laplacian(p, 2 * pi, axisymmetric);
+             M * 0.2 * laplacian(p, 2 * pi, axisymmetric);
     };
     ch.source_mu = [&](const Point<2> &p) {
       const double psi = phi_star(p) - 0.5;
       // split: only the convex part at phi* (phi^n = 1/2 makes the
       // explicit part vanish); implicit: the whole f'(phi*)
-      return mu_star(p) - 4 * s.A * psi * psi * psi +
-             (split ? 0.0 : s.A * psi) +
-             s.kappa * 0.3 * laplacian(p, pi, axisymmetric);
+      return mu_star(p) - 4 * A * psi * psi * psi + (split ? 0.0 : A * psi) +
+             kappa * 0.3 * laplacian(p, pi, axisymmetric);
     };
     ch.set_initial_condition(Functions::ConstantFunction<2>(0.5));
     const auto info = ch.step(dt);

@@ -39,8 +39,8 @@ TEST(PhaseFieldPFHub, ReusedFactorsGiveTheSameTrajectory)
             1e-12);
   // GMRES with the reused factors did run (more linear iterations than
   // Newton iterations); without reuse every Newton iteration is one solve
-  EXPECT_GT(a.linear_solves, a.newton_iterations);
-  EXPECT_EQ(b.linear_solves, b.newton_iterations);
+  EXPECT_GT(a.linear_iterations, a.newton_iterations);
+  EXPECT_EQ(b.linear_iterations, b.newton_iterations);
   // same trajectory to well below the time-stepping error
   EXPECT_EQ(a.result.steps, b.result.steps);
   EXPECT_NEAR(a.final_energy, b.final_energy, 1e-6 * a.final_energy);

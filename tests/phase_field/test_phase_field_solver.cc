@@ -60,7 +60,7 @@ namespace
     s.max_level = level;
     livebridge::phase_field::CahnHilliard<dim> ch(MPI_COMM_WORLD, s);
     ch.make_mesh();
-    ch.set_initial_condition(Ball<dim>(100, s.epsilon));
+    ch.set_initial_condition(Ball<dim>(100, s.energy->interface_width()));
     const auto info = ch.step(dt);
     EXPECT_TRUE(info.converged) << "level " << level << " dt " << dt;
     const double per_newton =

@@ -45,8 +45,9 @@ namespace
               1e-10 * out.initial_volume);
     EXPECT_LE(out.max_energy_increase, 1e-12);
     EXPECT_LT(out.final_energy, out.initial_energy);
-    EXPECT_GE(out.min_cell_size * 4, 0.0);
+    // the automatic Max level is the coarsest with 4 cells across 2 eps
     EXPECT_LE(out.min_cell_size, 2 * eps / 4 * (1 + 1e-12));
+    EXPECT_GT(out.min_cell_size, 2 * eps / 8 * (1 + 1e-12));
   }
 } // namespace
 

@@ -9,6 +9,8 @@
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
 
+#include <livebridge/phase_field/free_energy.h>
+
 #include <array>
 #include <functional>
 #include <memory>
@@ -55,9 +57,11 @@ namespace livebridge
       /** Coefficients of one time step. */
       struct Coefficients
       {
-        double a0       = 1; ///< d phi/dt = a0 phi^{n+1} + ... [1/h]
-        double mobility = 1, tissue_mobility = 0, kappa = 1;
-        double c_alpha = 0, c_beta = 1;
+        double a0 = 1; ///< d phi/dt = a0 phi^{n+1} + ... [1/h]
+        /** The mobility of the flux, at the tissue fraction of phi^n. */
+        Mobility mobility;
+        /** The free energy: kappa and the tissue fraction. */
+        std::shared_ptr<const FreeEnergy> energy;
         /** f'' of the implicit free energy and the d/dphi of the plate
          *  terms (wetting, friction) as functions of phi; their positive
          *  parts at phi^n join kappa K in the second factor of S~. */

@@ -13,6 +13,8 @@
 #include <deal.II/lac/trilinos_vector.h>
 
 #include <livebridge/phase_field/block_preconditioner.h>
+#include <livebridge/phase_field/free_energy.h>
+#include <livebridge/phase_field/time_scheme.h>
 
 #include <array>
 #include <functional>
@@ -36,8 +38,8 @@ namespace livebridge
 
     /**
      * Everything the Cahn-Hilliard core needs, in the code's units (µm, h,
-     * mN/m), already derived from the scene (tissue: A = 6 sigma/eps,
-     * kappa = 3 sigma eps, wells 0 and 1).
+     * mN/m), already derived from the scene (make_settings): geometry, mesh,
+     * free energy, mobility, time scheme and solvers.
      */
     struct CahnHilliardSettings
     {
@@ -49,25 +51,16 @@ namespace livebridge
       unsigned int coarse_cells_across_gap = 1;
       unsigned int min_level = 2, max_level = 4;
       double       refinement_threshold = 1e-3;
-      // model: f = A (phi-ca)^2 (cb-phi)^2, kappa/2 |grad phi|^2
-      double A = 1, c_alpha = 0, c_beta = 1, kappa = 1, mobility = 1;
-      double epsilon = 1; ///< interface width used for the IC profile
-      /** K_t of the mobility M + K_t s(phi^n)^2, s = clamp((phi-ca)/(cb-ca)):
-       *  the tissue's Darcy (Korteweg) flow as a mobility, 0: constant M. */
-      double tissue_mobility = 0;
-      /** Wetting energy f_w = -sigma cos(theta) s^2 (3 - 2 s),
-       *  s = (phi-ca)/(cb-ca), on both plates; off when wetting = false. */
-      bool   wetting = false;
-      double sigma = 0, cos_theta = 0;
+      /** The free energy (bulk, gradient and plate terms). */
+      std::shared_ptr<const FreeEnergy> energy =
+        std::make_shared<GenericDoubleWell>(1, 1, 0, 1);
+      /** The mobility M + K_t s(phi^n)^2 of the flux. */
+      Mobility mobility;
       /** Contact-line mobility Gamma_w; 0: static wetting condition. */
       double       contact_line_mobility = 0;
       unsigned int degree                = 1;
-      /** true: Eyre convex splitting; false: fully implicit (minimising
-       *  movement) backward Euler, energy checked by the driver. */
-      bool convex_splitting = false;
-      /** true: variable-step BDF2 for d phi/dt (fully implicit f'), backward
-       *  Euler on the first step; needs convex_splitting = false. */
-      bool bdf2 = false;
+      /** The time scheme of step(dt) (create_time_scheme). */
+      std::string scheme = "implicit";
       /** "direct" (KLU), "mumps" or "amg" (GMRES with the AMG block
        *  preconditioner, BlockPreconditioner). */
       std::string linear_solver = "direct";
@@ -108,7 +101,7 @@ namespace livebridge
       double old_mass_scale = 1.0;
     };
 
-    /** Shape measures of the phi = 1/2 surface (DESIGN.md §5), all ranks. */
+    /** Shape measures of the phi = 1/2 surface (docs/model.md §4.2), all ranks. */
     struct ShapeMeasures
     {
       std::optional<double> R1, R_neck, R2, r_contact_top, r_contact_bottom;
@@ -127,10 +120,10 @@ namespace livebridge
      * with M grad mu . n = 0 everywhere, kappa d_n phi = 0 on the outer wall
      * and the axis, and on the plates the wetting condition
      *   kappa d_n phi + f_w'(phi) + (1/Gamma_w) d phi/dt = 0.
-     * Time discretisation: first-order convex splitting (Eyre): the quartic
-     * part of f (in psi = phi - (ca+cb)/2: A psi^4) and the wetting energy
-     * plus a stabiliser are implicit (Newton), the concave parts explicit,
-     * so F(phi^{n+1}) <= F(phi^n) for every dt (docs/numerics.md).
+     * f and f_w come from the FreeEnergy of the settings; the time
+     * discretisation from a TimeScheme (backward Euler, convex splitting,
+     * BDF2: coefficients of d phi/dt, splitting and Newton predictor), each
+     * step solved by Newton on the mixed system (docs/numerics.md).
      * In axisymmetric mode every integral carries the weight r (x = r,
      * y = z); reported volumes and energies include the 2 pi.
      */
@@ -154,16 +147,17 @@ namespace livebridge
       set_initial_condition(const dealii::Function<dim> &phi0);
 
       /**
-       * One convex-splitting step of size dt from the current state
-       * (phi^n, mu^n). On success the new state is current and the old one
-       * kept for error estimates; on failure the state is unchanged.
-       * dt_old > 0 (the previous accepted step): Newton starts from the
-       * linear extrapolation of (phi, mu) instead of the old state;
-       * dt_older > 0 as well (the step before dt_old, two accepted steps
-       * done): from the quadratic extrapolation.
+       * One step of size dt of @p scheme from the current state
+       * (phi^n, mu^n), Newton started from the scheme's predictor. On success
+       * the new state is current and the old ones are kept for the error
+       * estimate; on failure the state is unchanged. The scheme's history is
+       * not changed (TimeScheme::accept books an accepted step).
        */
       StepInfo
-      step(double dt, double dt_old = 0, double dt_older = 0);
+      step(double dt, const TimeScheme &scheme);
+      /** One step of the scheme named in the settings, as a first step. */
+      StepInfo
+      step(double dt);
 
       /** Replace the new state by the old one (reject the last step). */
       void
@@ -183,17 +177,16 @@ namespace livebridge
       /** max |phi - phi_old| over the owned DoFs of phi (all ranks). */
       double
       max_change() const;
-      /** max |phi - phi_pred|, phi_pred from linear extrapolation. */
+      /** max |phi - phi_pred| over the owned DoFs of phi (all ranks),
+       *  phi_pred the extrapolation @p e of the last states. */
       double
-      max_deviation_from_extrapolation(double dt, double dt_old) const;
-      /** max |phi - phi_pred|, phi_pred the quadratic extrapolation from
-       *  phi^n, phi^{n-1}, phi^{n-2} (steps dt = t_{n+1}-t_n,
-       *  dt1 = t_n-t_{n-1}, dt2 = t_{n-1}-t_{n-2}); needs two accepted steps
-       *  before the current one. */
-      double
-      max_deviation_from_quadratic_extrapolation(double dt,
-                                                 double dt1,
-                                                 double dt2) const;
+      max_deviation_from(const Extrapolation &e) const;
+      /** The free energy of the core. */
+      const FreeEnergy &
+      free_energy() const
+      {
+        return *settings.energy;
+      }
       ShapeMeasures
       shape_measures() const;
 
@@ -336,9 +329,9 @@ namespace livebridge
        *  oldest (n-2, for the BDF2 error estimate). */
       Vector solution, old_solution, older_solution, oldest_solution;
       bool   has_older = false;
-      /** BDF2 step ratio omega = dt/dt_old of the current step; 0: backward
-       *  Euler (set by step()). */
-      double bdf2_ratio = 0;
+      /** d phi/dt and the energy splitting of the current step (step()). */
+      TimeDerivative time_derivative;
+      bool           split_energy = false;
       /** Direct solver kept between Newton iterations and steps: symbolic
        *  factorisation once per mesh (cahn_hilliard_step.cc). */
       struct DirectSolverCache;
@@ -351,14 +344,6 @@ namespace livebridge
       /** GMRES with block_preconditioner; returns the iterations. */
       unsigned int
       solve_linear_iterative(Vector &update);
-      /** a0 of d phi/dt = a0 phi^{n+1} + a1 phi^n + a2 phi^{n-1} for the
-       *  current step (backward Euler or BDF2 with ratio bdf2_ratio). */
-      double
-      time_coefficient(double dt) const
-      {
-        const double om = bdf2_ratio;
-        return om > 0 ? (1 + 2 * om) / ((1 + om) * dt) : 1 / dt;
-      }
     };
   } // namespace phase_field
 } // namespace livebridge

@@ -11,7 +11,7 @@ namespace livebridge
   namespace phase_field
   {
     /**
-     * Parameters of the phase-field level (DESIGN.md §3-4) that no other
+     * Parameters of the phase-field level (docs/model.md §3, docs/numerics.md) that no other
      * module owns: the Cahn-Hilliard model ("Phase field"), the mesh
      * ("Mesh"), the time stepping ("Phase field/Time stepping"), the initial
      * state ("Initial condition") and the contact-line friction
@@ -27,7 +27,7 @@ namespace livebridge
       double interface_width = 4.0;
       /** Constant mobility M [µm^3/(h mN/m)] (tissue) or [model units]. */
       double mobility = 10.0;
-      /** Add K phi^2 to the mobility (tissue's Darcy flow, K from Flow). */
+      /** Add K s^2 to the mobility (tissue's Darcy flow, K from Flow). */
       bool korteweg_mobility = false;
       /** Double well height A [energy/volume] (double well free energy). */
       double well_height = 5.0;
@@ -37,7 +37,8 @@ namespace livebridge
       double gradient_coefficient = 2.0;
       /** Polynomial degree p of both FE_Q fields. */
       unsigned int degree = 1;
-      /** "direct" (Amesos KLU) or "mumps" (Amesos MUMPS, distributed). */
+      /** "direct" (Amesos KLU), "mumps" (Amesos MUMPS, distributed) or
+       *  "amg" (FGMRES with the AMG block preconditioner). */
       std::string linear_solver = "direct";
       /** GMRES preconditioned by the LU factors of an earlier Jacobian. */
       bool reuse_factorisation = true;
@@ -80,9 +81,10 @@ namespace livebridge
       unsigned int max_steps = 0;
 
       // --- Initial condition ---
-      /** compressed sphere | cylinder | sessile cap | cosine | constant */
+      /** One of initial_shape_names(). */
       std::string shape = "compressed sphere";
-      /** Relative amplitude of a cos(2 pi z / b) perturbation of a cylinder. */
+      /** Relative amplitude a of the perturbation r = R (1 + a sin(pi z/b))
+       *  of a cylinder. */
       double perturbation = 0.0;
       /** Cylinder radius [µm]; 0: sqrt(V0/(pi b)). */
       double cylinder_radius = 0.0;

@@ -28,7 +28,7 @@ namespace livebridge
        *  (negative: decreased at every step). */
       double             max_energy_increase = -1e300;
       double             initial_energy = 0, final_energy = 0;
-      unsigned long long newton_iterations = 0, linear_solves = 0;
+      unsigned long long newton_iterations = 0, linear_iterations = 0;
       unsigned int       rejected_steps = 0, remeshes = 0;
       double             final_time = 0, wall_seconds = 0;
       unsigned int       n_dofs = 0, n_cells = 0, max_level = 0;
@@ -37,9 +37,9 @@ namespace livebridge
 
     /**
      * Run the phase-field level of a scene: mesh, initial state, adaptive
-     * convex-splitting steps to Time/End time (or to steady state), output
-     * every Output/Interval into @p output_directory (solution.pvd, .vtu/
-     * .pvtu, timeseries.csv, summary.json, solver_statistics.json).
+     * steps of the scene's time scheme to Time/End time (or to steady state),
+     * output every Output/Interval into @p output_directory (solution.pvd,
+     * .vtu/ .pvtu, timeseries.csv, summary.json, solver_statistics.json).
      * Progress goes to @p log on rank 0.
      */
     Outcome

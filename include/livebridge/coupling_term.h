@@ -1,0 +1,102 @@
+#pragma once
+
+#include <livebridge/phase_field/cahn_hilliard.h>
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace livebridge
+{
+  /**
+   * The explicit transport of one phase-field step t -> t + dt that the
+   * coupling terms build together: sources and velocities at the points of
+   * CahnHilliard::cell_quadrature() of every locally owned cell, and the ALE
+   * factor of moving plates.
+   */
+  template <int dim>
+  struct StepContext
+  {
+    double                      t = 0, dt = 0;
+    std::size_t                 n_points = 0;
+    phase_field::Transport<dim> transport;
+
+    /** The source Gamma - s_film [1/h], zero until a term adds to it. */
+    std::vector<double> &
+    source()
+    {
+      if (transport.source.empty())
+        transport.source.assign(n_points, 0.0);
+      return transport.source;
+    }
+    /** The advecting velocity [µm/h], zero until a term sets it. */
+    std::vector<dealii::Tensor<1, dim>> &
+    velocity()
+    {
+      if (transport.velocity.empty())
+        transport.velocity.assign(n_points, dealii::Tensor<1, dim>());
+      return transport.velocity;
+    }
+  };
+
+  /** What the coupling terms book for the outputs and the tissue budget. */
+  struct CouplingBooks
+  {
+    /** Volume grown in the bulk and in the films so far [µm^3]. */
+    double grown_volume = 0;
+    /** h int rho over both plates [µm^3]. */
+    double film_volume = 0;
+    /** Leading edge of the film on the bottom (0) and top (1) plate [µm]. */
+    std::array<std::optional<double>, 2> film_front;
+  };
+
+  /**
+   * One piece of the living bridge's physics coupled to the Cahn-Hilliard
+   * core by operator splitting: before each phase-field step it adds its
+   * explicit part of the transport (prepare, then finish once every term
+   * has prepared), and it keeps or undoes its own state when the step is
+   * accepted or rejected. A term owns its parameters (read from the scene
+   * when it is made) and its fields; it sets them up again after the mesh
+   * changed. A new term is one class derived from this one plus a line in
+   * LivingBridge's constructor.
+   */
+  template <int dim>
+  class CouplingTerm
+  {
+  public:
+    virtual ~CouplingTerm() = default;
+
+    /** A short name (for logs and docs). */
+    virtual std::string
+    name() const = 0;
+    /** Add this term's part of the step (phi^n is the current state). */
+    virtual void
+    prepare(StepContext<dim> &step) = 0;
+    /** After every term prepared (e.g. the mesh velocity on top of u). */
+    virtual void
+    finish(StepContext<dim> &)
+    {
+    }
+    /** The step was accepted. */
+    virtual void
+    accept()
+    {
+    }
+    /** The step was rejected: back to the state before prepare(). */
+    virtual void
+    reject()
+    {
+    }
+    /** The mesh changed (refinement, coarsening): set up fields again. */
+    virtual void
+    mesh_changed()
+    {
+    }
+    /** Add this term's volumes and fronts. */
+    virtual void
+    add_books(CouplingBooks &) const
+    {
+    }
+  };
+} // namespace livebridge

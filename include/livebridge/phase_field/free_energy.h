@@ -1,0 +1,237 @@
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace livebridge
+{
+  class SceneParameters;
+
+  namespace phase_field
+  {
+    /**
+     * A free energy of the Cahn-Hilliard core,
+     *   F = int f(phi) + kappa/2 |grad phi|^2 dx + int_plates f_w(phi) ds,
+     * with its bulk phases (wells) c_alpha (medium) and c_beta (tissue).
+     * The assembly, energy() and the block preconditioner all evaluate f, f_w
+     * and their derivatives through this one class. For convex splitting,
+     * f' = convex_derivative + concave_derivative (the second part has a
+     * non-positive derivative), and f_w + S (phi - m)^2 / 2 is convex for
+     * the stabiliser S = wall_stabiliser(), m = (c_alpha + c_beta)/2.
+     * A new energy (obstacle, logarithmic, ...) is one class derived from
+     * this one plus a name in create_free_energy().
+     */
+    class FreeEnergy
+    {
+    public:
+      virtual ~FreeEnergy() = default;
+
+      /** The name used by Phase field/Free energy. */
+      virtual std::string
+      name() const = 0;
+
+      /** Bulk phases: the medium c_alpha and the tissue c_beta > c_alpha. */
+      virtual double
+      c_alpha() const = 0;
+      virtual double
+      c_beta() const = 0;
+      /** Gradient coefficient kappa [energy/length]. */
+      virtual double
+      gradient_coefficient() const = 0;
+      /** Width eps of the 1-D equilibrium profile (c_alpha + c_beta)/2 +
+       *  (c_beta - c_alpha)/2 tanh(x/eps) (initial shapes, mesh). */
+      virtual double
+      interface_width() const = 0;
+
+      /** f, f' and f'' of the bulk density. */
+      virtual double
+      bulk(double phi) const = 0;
+      virtual double
+      bulk_derivative(double phi) const = 0;
+      virtual double
+      bulk_second(double phi) const = 0;
+      /** The convex part of f' and its derivative (convex splitting). */
+      virtual double
+      convex_derivative(double phi) const = 0;
+      virtual double
+      convex_second(double phi) const = 0;
+      /** The concave part of f' (f' = convex + concave). */
+      virtual double
+      concave_derivative(double phi) const = 0;
+
+      /** Is there a plate (wetting) energy f_w? */
+      virtual bool
+      has_wall_energy() const
+      {
+        return false;
+      }
+      /** f_w, f_w', f_w'' on the plates. */
+      virtual double
+      wall(double) const
+      {
+        return 0;
+      }
+      virtual double
+      wall_derivative(double) const
+      {
+        return 0;
+      }
+      virtual double
+      wall_second(double) const
+      {
+        return 0;
+      }
+      /** S that makes f_w + S (phi - m)^2 / 2 convex (convex splitting). */
+      virtual double
+      wall_stabiliser() const
+      {
+        return 0;
+      }
+
+      /** c_beta - c_alpha: the scale of phi in tolerances. */
+      double
+      phase_scale() const
+      {
+        return c_beta() - c_alpha();
+      }
+      /** phi scaled to the wells and clamped to [0, 1]. */
+      double
+      tissue_fraction(double phi) const;
+    };
+
+    /**
+     * The quartic double well f = A (phi - c_alpha)^2 (c_beta - phi)^2,
+     * gradient coefficient kappa, and optionally the wetting energy
+     * f_w = -sigma cos(theta) s^2 (3 - 2 s), s = (phi - c_alpha)/(c_beta -
+     * c_alpha), with the stabiliser S = 3 sigma |cos theta| / d^2 (d the
+     * half distance of the wells), which makes f_w + S (phi-m)^2/2 convex
+     * for s in [-1/2, 3/2]. Split: A psi^4 convex, -2 A d^2 psi^2 concave
+     * (psi = phi - m).
+     */
+    class QuarticDoubleWell : public FreeEnergy
+    {
+    public:
+      double
+      c_alpha() const override
+      {
+        return ca;
+      }
+      double
+      c_beta() const override
+      {
+        return cb;
+      }
+      double
+      gradient_coefficient() const override
+      {
+        return kappa;
+      }
+      double
+      interface_width() const override
+      {
+        return epsilon;
+      }
+      double
+      bulk(double phi) const override;
+      double
+      bulk_derivative(double phi) const override;
+      double
+      bulk_second(double phi) const override;
+      double
+      convex_derivative(double phi) const override;
+      double
+      convex_second(double phi) const override;
+      double
+      concave_derivative(double phi) const override;
+      bool
+      has_wall_energy() const override
+      {
+        return wetting;
+      }
+      double
+      wall(double phi) const override;
+      double
+      wall_derivative(double phi) const override;
+      double
+      wall_second(double phi) const override;
+      double
+      wall_stabiliser() const override;
+
+    protected:
+      /** Well height A, gradient coefficient kappa, wells; no wetting. */
+      QuarticDoubleWell(double A, double kappa, double c_alpha, double c_beta);
+      /** Switch on the wetting energy of tension sigma and angle theta. */
+      void
+      set_wetting(double sigma, double cos_theta);
+
+      double A, kappa, ca, cb;
+      /** Midpoint m and half distance d of the wells. */
+      double m, d;
+      /** Profile width sqrt(kappa / (2 A)) / d. */
+      double epsilon;
+      bool   wetting   = false;
+      double sigma     = 0;
+      double cos_theta = 0;
+    };
+
+    /**
+     * The tissue energy: wells 0 (medium) and 1 (tissue), A = 6 sigma/eps,
+     * kappa = 3 sigma eps, so that the 1-D profile is (1 + tanh(x/eps))/2
+     * with interface tension exactly sigma, and the wetting energy of Young
+     * angle theta on both plates (docs/model.md §3).
+     */
+    class TissueDoubleWell : public QuarticDoubleWell
+    {
+    public:
+      TissueDoubleWell(double sigma, double epsilon, double theta_radians);
+      std::string
+      name() const override
+      {
+        return "tissue";
+      }
+    };
+
+    /**
+     * The generic double well of the community benchmarks (PFHub 1):
+     * A, kappa, c_alpha, c_beta given, no wetting energy.
+     */
+    class GenericDoubleWell : public QuarticDoubleWell
+    {
+    public:
+      GenericDoubleWell(double A, double kappa, double c_alpha, double c_beta);
+      std::string
+      name() const override
+      {
+        return "double well";
+      }
+    };
+
+    /**
+     * The mobility M(phi^n) = M_0 + K_t s(phi^n)^2 of the Cahn-Hilliard
+     * flux, lagged in phi (linear in mu^{n+1}): a constant M_0 plus the
+     * tissue's Darcy (Korteweg) flow K_t s^2, s the tissue fraction
+     * (K_t = 0: constant mobility).
+     */
+    struct Mobility
+    {
+      double constant = 1;
+      double tissue   = 0;
+      /** M at the tissue fraction s = FreeEnergy::tissue_fraction(phi). */
+      double
+      at_fraction(const double s) const
+      {
+        return constant + tissue * s * s;
+      }
+    };
+
+    /** The names of the free energies, for Phase field/Free energy. */
+    std::vector<std::string>
+    free_energy_names();
+
+    /** The free energy Phase field/Free energy names, from the scene.
+     *  Throws InputError for inconsistent parameters. */
+    std::shared_ptr<const FreeEnergy>
+    create_free_energy(const SceneParameters &parameters);
+  } // namespace phase_field
+} // namespace livebridge

@@ -1,0 +1,146 @@
+#pragma once
+
+#include <livebridge/phase_field/cahn_hilliard.h>
+#include <livebridge/phase_field/parameters.h>
+#include <livebridge/phase_field/time_scheme.h>
+
+#include <functional>
+#include <optional>
+
+namespace livebridge
+{
+  namespace phase_field
+  {
+    /**
+     * The step-size controller: proposes dt, and after each attempt sets the
+     * next one from the scheme's local error (elementary controller
+     * dt (Tolerance/err)^(1/(p+1)) with safety 0.9, growth at most Maximum
+     * step growth, cut at most to 1/5) or cuts it after a failure.
+     */
+    class StepController
+    {
+    public:
+      explicit StepController(const PhaseFieldParameters &parameters);
+
+      /** The controller's step before clipping to Maximum time step. */
+      double
+      current() const
+      {
+        return dt;
+      }
+      /** The step it proposes with @p to_stop left to the next stop. */
+      double
+      proposal(double to_stop) const;
+      /** Its step clipped to Maximum time step only. */
+      double
+      full() const;
+      /** Growth factor for the scaled error @p err of a scheme of order
+       *  @p order; none (first step): Maximum step growth. */
+      double
+      growth_factor(std::optional<double> err, unsigned int order) const;
+      /** Does a step of size @p dt with scaled error @p err fail the
+       *  tolerance (and may it still be cut)? */
+      bool
+      too_inaccurate(double err, double dt) const;
+      /** May a step of size @p dt that raised the energy still be cut? */
+      bool
+      may_cut(double dt) const;
+
+      /** Newton failed at @p dt: a quarter of it; throws below Minimum. */
+      void
+      after_newton_failure(double dt);
+      /** The error test failed at @p dt with growth factor @p factor. */
+      void
+      after_error_rejection(double dt, double factor);
+      /** The energy rose in a step of @p dt: a quarter of it. */
+      void
+      after_energy_rejection(double dt);
+      /** Step @p dt accepted with growth factor @p factor; a step clipped
+       *  to an output time does not shrink the next one. */
+      void
+      after_acceptance(double dt, double factor);
+
+    private:
+      double dt, min_dt, max_dt, tolerance, max_growth;
+    };
+
+    /** Counters and timings of the time loop. */
+    struct StepStatistics
+    {
+      unsigned long long steps = 0, newton_iterations = 0,
+                         linear_iterations = 0;
+      long long    rejected_newton = 0, rejected_error = 0, rejected_energy = 0;
+      unsigned int remeshes         = 0;
+      double       assembly_seconds = 0, solve_seconds = 0;
+      /** Largest F^{n+1} - F^n over steps without remeshing, relative to
+       *  |F^0| (negative: decreased at every step). */
+      double max_energy_increase = -1e300;
+      long long
+      rejected() const
+      {
+        return rejected_newton + rejected_error + rejected_energy;
+      }
+    };
+
+    /**
+     * Hooks of the coupled physics around each attempt: prepare the explicit
+     * terms of the step t -> t + dt, and accept or undo them.
+     */
+    struct StepHooks
+    {
+      std::function<void(double t, double dt)> prepare;
+      std::function<void()>                    accept, reject;
+      /** Is the system open (sources, moving plates)? A closed system's
+       *  energy must not rise. */
+      bool open = false;
+    };
+
+    /**
+     * Advances the Cahn-Hilliard core by accepted steps: attempts with the
+     * controller's step, rejects on Newton failure, on the error estimate
+     * and (closed systems) on an energy rise, books the accepted step in the
+     * scheme, and adapts the mesh every Refinement interval steps.
+     */
+    template <int dim>
+    class TimeStepper
+    {
+    public:
+      TimeStepper(const PhaseFieldParameters &parameters,
+                  CahnHilliard<dim>          &ch,
+                  TimeScheme                 &scheme,
+                  StepHooks                   hooks);
+
+      /** One accepted step from @p t, at most @p to_stop long; returns its
+       *  size. Throws std::runtime_error if Newton fails below Minimum time
+       *  step. */
+      double
+      advance(double t, double to_stop);
+
+      /** max |phi^{n+1} - phi^n| of the last accepted step, scaled to the
+       *  wells. */
+      double
+      last_change() const
+      {
+        return change;
+      }
+      /** Did the last accepted step use the full Maximum time step? */
+      bool
+      at_maximum_step() const;
+      const StepStatistics &
+      statistics() const
+      {
+        return stats;
+      }
+
+    private:
+      const PhaseFieldParameters &parameters;
+      CahnHilliard<dim>          &ch;
+      TimeScheme                 &scheme;
+      StepHooks                   hooks;
+      StepController              controller;
+      StepStatistics              stats;
+      double                      energy_before, initial_energy;
+      double                      change = 0, last_dt = 0;
+    };
+  } // namespace phase_field
+} // namespace livebridge
