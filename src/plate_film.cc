@@ -395,23 +395,6 @@ namespace livebridge
   }
 
   double
-  PlateFilm::max_front_radius() const
-  {
-    double r = 0;
-    for (unsigned int j = j0; j < j1; ++j)
-      for (unsigned int i = i0; i < i1; ++i)
-        {
-          const std::size_t c = i + std::size_t(n) * j;
-          if (foot[c] || rho[c] >= edge_density)
-            {
-              const auto x = cell_centre(i, j);
-              r            = std::max(r, std::hypot(x[0], x[1]));
-            }
-        }
-    return r > 0 ? r + 0.5 * dx : 0.0;
-  }
-
-  double
   PlateFilm::density_at(const double x, const double y) const
   {
     const double fx = (x + L) / dx - 0.5, fy = (y + L) / dx - 0.5;

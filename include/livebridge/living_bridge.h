@@ -80,12 +80,6 @@ namespace livebridge
     /** Current plate gap [µm]. */
     double
     gap() const;
-    /** The terms, in the order they act. */
-    const std::vector<std::unique_ptr<CouplingTerm<dim>>> &
-    coupling_terms() const
-    {
-      return terms;
-    }
 
   private:
     CouplingBooks

@@ -88,13 +88,6 @@ namespace livebridge
                       const Vector                  &phase,
                       unsigned int                   component) const;
 
-    /** The ghosted nutrient field. */
-    const Vector &
-    concentration() const
-    {
-      return this->solution();
-    }
-
   private:
     const BiologyParameters  biology;
     const NutrientParameters parameters;

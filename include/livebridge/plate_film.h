@@ -152,10 +152,6 @@ namespace livebridge
      */
     double
     front_radius() const;
-    /** Largest distance of a cell centre with rho >= edge_density from
-     *  the axis, plus dx / 2 [µm]. */
-    double
-    max_front_radius() const;
     /** Area of the region rho >= edge_density or foot [µm^2]. */
     double
     covered_area() const;
@@ -175,17 +171,9 @@ namespace livebridge
     {
       return rho[i + std::size_t(n) * j];
     }
-    /**
-     * Signed distance of cell (i, j)'s centre to the current foot's edge
-     * [µm] (< 0 under the foot), from the last foot change; known near the
-     * film (the last update's window), stale far beyond it.
-     */
-    double
-    signed_distance(unsigned int i, unsigned int j) const
-    {
-      return dist[i + std::size_t(n) * j];
-    }
-    /** Signed distance to the foot's edge at (x, y), nearest cell. */
+    /** Signed distance [µm] (< 0 under the foot) to the foot's edge at
+     *  (x, y), nearest cell centre, from the last foot change: known near
+     *  the film (the last update's window), stale far beyond it. */
     double
     signed_distance_at(double x, double y) const;
     /** Film volume h dx^2 sum rho outside the foot [µm^3]. */

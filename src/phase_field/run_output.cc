@@ -126,7 +126,7 @@ namespace livebridge
       s.add("scheme", r.scheme);
       s.add("remeshes", (long long)st.remeshes);
       s.add("newton_iterations", (long long)st.newton_iterations);
-      s.add("linear_solves", (long long)st.linear_iterations);
+      s.add("linear_iterations", (long long)st.linear_iterations);
       s.add("linear_iterations_per_step",
             st.steps > 0 ? double(st.linear_iterations) / st.steps : 0.0);
       s.add("assembly_s", st.assembly_seconds);

@@ -106,13 +106,6 @@ namespace livebridge
       /** Inner CG iterations and solves so far (statistics). */
       mutable unsigned long long inner_iterations = 0, inner_solves = 0;
 
-      /** Scalar DoFs of the preconditioner's space. */
-      dealii::types::global_dof_index
-      n_scalar_dofs() const
-      {
-        return scalar_dofs.n_dofs();
-      }
-
     private:
       /** Copy component @p c of the system vector into a scalar vector. */
       void

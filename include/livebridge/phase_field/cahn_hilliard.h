@@ -243,15 +243,6 @@ namespace livebridge
       {
         return triangulation;
       }
-      /** The closed system's free energy decreases; with sources it need
-       *  not. */
-      bool
-      has_transport() const
-      {
-        return !transport.source.empty() || !transport.velocity.empty() ||
-               transport.old_mass_scale != 1.0;
-      }
-
       /** Optional manufactured sources g_phi, g_mu added to the phi and mu
        *  equations: d phi/dt - div(M grad mu) = g_phi, mu - f' + kappa Lap
        *  phi = g_mu (only for verification). */
@@ -266,11 +257,6 @@ namespace livebridge
       n_dofs() const
       {
         return dof_handler.n_dofs();
-      }
-      unsigned int
-      n_levels() const
-      {
-        return triangulation.n_global_levels();
       }
       /** Change the interface refinement level (before the initial state). */
       void

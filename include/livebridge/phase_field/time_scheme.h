@@ -92,18 +92,6 @@ namespace livebridge
       /** Book an accepted step of size @p dt. */
       void
       accept(double dt);
-      /** Number of accepted steps. */
-      unsigned long
-      n_accepted() const
-      {
-        return accepted;
-      }
-      /** Size of the k-th last accepted step (k = 0, 1). */
-      double
-      previous_step(const unsigned int k) const
-      {
-        return previous[k];
-      }
 
     protected:
       std::array<double, 2> previous = {{0, 0}};
