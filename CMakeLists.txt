@@ -32,8 +32,20 @@ file(GLOB LIVEBRIDGE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cc
   ${CMAKE_SOURCE_DIR}/src/phase_field/*.cc)
 list(REMOVE_ITEM LIVEBRIDGE_SOURCES ${CMAKE_SOURCE_DIR}/src/main.cc)
 
+# livebridge::source_version() (run_info.json): git describe of the source
+# tree, taken again at every build.
+set(LIVEBRIDGE_VERSION_SOURCE ${CMAKE_BINARY_DIR}/generated/source_version.cc)
+add_custom_target(livebridge_source_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+          -DOUTPUT=${LIVEBRIDGE_VERSION_SOURCE} -DFALLBACK=${PROJECT_VERSION}
+          -P ${CMAKE_SOURCE_DIR}/cmake/git_version.cmake
+  BYPRODUCTS ${LIVEBRIDGE_VERSION_SOURCE}
+  VERBATIM)
+
 # One shared library that the executable and the tests link.
-add_library(livebridge_core SHARED ${LIVEBRIDGE_SOURCES})
+add_library(livebridge_core SHARED ${LIVEBRIDGE_SOURCES}
+  ${LIVEBRIDGE_VERSION_SOURCE})
+add_dependencies(livebridge_core livebridge_source_version)
 target_include_directories(livebridge_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_compile_definitions(livebridge_core PUBLIC
   LIVEBRIDGE_VERSION="${PROJECT_VERSION}"

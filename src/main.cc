@@ -114,7 +114,10 @@ main(int argc, char **argv)
       parameters.read(cl.prm_file, cl.sets);
       const std::string dir =
         cl.output.empty() ? default_output_directory(parameters) : cl.output;
-      livebridge::run_scene(parameters, dir, root ? std::cout : std::clog);
+      livebridge::run_scene(parameters,
+                            dir,
+                            std::vector<std::string>(argv, argv + argc),
+                            root ? std::cout : std::clog);
       return 0;
     }
   catch (const livebridge::InputError &e)

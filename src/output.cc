@@ -116,8 +116,15 @@ namespace livebridge
       for (const char c : s)
         {
           if (c == '"' || c == '\\')
-            r += '\\';
-          r += c;
+            r += std::string("\\") + c;
+          else if (static_cast<unsigned char>(c) < 0x20)
+            {
+              char code[8];
+              std::snprintf(code, sizeof code, "\\u%04x", c);
+              r += code;
+            }
+          else
+            r += c;
         }
       return r + "\"";
     }
@@ -161,6 +168,16 @@ namespace livebridge
   JsonSummary::add(const std::string &key, const long long value)
   {
     entries.emplace_back(key, std::to_string(value));
+  }
+
+  void
+  JsonSummary::add(const std::string              &key,
+                   const std::vector<std::string> &values)
+  {
+    std::string list = "[";
+    for (std::size_t i = 0; i < values.size(); ++i)
+      list += (i ? ", " : "") + json_string(values[i]);
+    entries.emplace_back(key, list + "]");
   }
 
   std::string

@@ -3,6 +3,7 @@
 #include <livebridge/cylinder_model.h>
 #include <livebridge/input_error.h>
 #include <livebridge/phase_field/run.h>
+#include <livebridge/run_record.h>
 #include <livebridge/scene_driver.h>
 
 #include <cmath>
@@ -103,9 +104,10 @@ namespace livebridge
   }
 
   RunResult
-  run_scene(const SceneParameters &parameters,
-            const std::string     &output_directory,
-            std::ostream          &log)
+  run_scene(const SceneParameters          &parameters,
+            const std::string              &output_directory,
+            const std::vector<std::string> &command_line,
+            std::ostream                   &log)
   {
     dealii::Timer timer;
     RunResult     result;
@@ -117,6 +119,7 @@ namespace livebridge
                        "phasefield)");
     // Only now, with the input known to be good, touch the file system.
     std::filesystem::create_directories(output_directory);
+    write_run_record(parameters, output_directory, command_line);
     if (level == "ode")
       result = run_cylinder_model(parameters, output_directory);
     else if (level == "phasefield")

@@ -85,6 +85,9 @@ namespace livebridge
     add(const std::string &key, bool value);
     void
     add(const std::string &key, long long value);
+    /** A list of strings. */
+    void
+    add(const std::string &key, const std::vector<std::string> &values);
 
     std::string
     str() const;

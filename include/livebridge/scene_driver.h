@@ -4,18 +4,22 @@
 #include <livebridge/scene_parameters.h>
 
 #include <string>
+#include <vector>
 
 namespace livebridge
 {
   /**
-   * Run a scene at the level chosen by Model/Level, writing timeseries.csv,
-   * summary.json and shape files into @p output_directory, which must exist.
+   * Run a scene at the level chosen by Model/Level, writing parameters.prm
+   * and run_info.json (write_run_record(), with @p command_line as the argv),
+   * then timeseries.csv, summary.json and shape files into
+   * @p output_directory, which is created if need be.
    * Returns the run's result; prints a short summary on @p log.
    */
   RunResult
-  run_scene(const SceneParameters &parameters,
-            const std::string     &output_directory,
-            std::ostream          &log);
+  run_scene(const SceneParameters          &parameters,
+            const std::string              &output_directory,
+            const std::vector<std::string> &command_line,
+            std::ostream                   &log);
 
   /** The ODE level (the paper's cylinder model). */
   RunResult
