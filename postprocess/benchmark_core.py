@@ -15,19 +15,18 @@ steps, DoFs, cells, Newton iterations and linear iterations per step, the
 final time and (PFHub) the final free energy.
 """
 import argparse
-import csv
-import json
+import math
 import os
-import subprocess
 import sys
 import time
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+import livebridge_io as lio
+
 SCENES = {
     "static_bridge": "prm/verification/static_bridge.prm",
     "sessile_drop": "prm/verification/sessile_drop.prm",
     "pfhub_bm1b": "prm/verification/pfhub_bm1b.prm",
-    # the living-bridge scenes (issue 4)
+    # the living-bridge scenes
     "bridge": "prm/bridge.prm",
     "small_bridge": "prm/small_bridge.prm",
     "single_plate_spreading": "prm/single_plate_spreading.prm",
@@ -37,40 +36,36 @@ SCENES = {
 TARGETS = {"static_bridge": 60.0, "pfhub_bm1b": 300.0, "bridge": 300.0}
 
 
-def load_json(path):
+def read_or_empty(read, path):
+    """read(path), or {} if the file is missing or malformed."""
     try:
-        with open(path) as f:
-            return json.load(f)
-    except (OSError, ValueError):
+        return read(path)
+    except lio.RunFileError:
         return {}
 
 
-def last_row(path):
-    try:
-        with open(path, newline="") as f:
-            rows = list(csv.DictReader(f))
-        return rows[-1] if rows else {}
-    except OSError:
-        return {}
+def last_row(out):
+    """The last row of a run's timeseries.csv, {} if there is none."""
+    series = read_or_empty(lio.read_timeseries, out)
+    return {key: (None if math.isnan(values[-1]) else float(values[-1]))
+            for key, values in series.items()}
 
 
 def run_scene(exe, scene, np_, workdir, sets):
     out = os.path.join(workdir, f"{scene}_np{np_}")
     os.makedirs(out, exist_ok=True)
-    cmd = []
-    if np_ > 1:
-        cmd += ["mpirun", "--allow-run-as-root", "--oversubscribe",
-                "-np", str(np_)]
-    cmd += [exe]
-    for s in sets:
-        cmd += ["--set", s]
-    cmd += ["--output", out, os.path.join(ROOT, SCENES[scene])]
+    prm = os.path.join(lio.ROOT, SCENES[scene])
+    cmd = lio.livebridge_command(prm, out, sets, np_, exe)
     t0 = time.time()
-    with open(os.path.join(out, "log.txt"), "w") as log:
-        rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
+    try:
+        lio.run_livebridge(prm, out, sets, np_, exe,
+                           log=os.path.join(out, "log.txt"))
+        rc = 0
+    except lio.LivebridgeError as e:
+        rc = 1 if e.returncode is None else e.returncode
     wall = time.time() - t0
-    st = load_json(os.path.join(out, "solver_statistics.json"))
-    last = last_row(os.path.join(out, "timeseries.csv"))
+    st = read_or_empty(lio.read_solver_statistics, out)
+    last = last_row(out)
     steps = st.get("steps", 0) or 0
     return {
         "scene": scene,
@@ -106,20 +101,22 @@ def fmt(v, spec):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--livebridge",
-                    default=os.path.join(ROOT, "build", "livebridge"))
+                    help="the executable (default: $LIVEBRIDGE, else "
+                    "build/livebridge)")
     ap.add_argument("--np", action="append", type=int, default=None)
     ap.add_argument("--scene", action="append", choices=sorted(SCENES),
                     default=None)
-    ap.add_argument("--workdir", default=os.path.join(ROOT, "output",
+    ap.add_argument("--workdir", default=os.path.join(lio.ROOT, "output",
                                                       "benchmark_core"))
     ap.add_argument("--set", action="append", default=[],
                     help="parameter override passed to every run")
     ap.add_argument("--markdown", action="store_true",
                     help="print a markdown table")
     args = ap.parse_args(argv)
-    if not os.access(args.livebridge, os.X_OK):
-        raise SystemExit(f"{args.livebridge}: not executable "
-                         "(build it or pass --livebridge)")
+    try:
+        args.livebridge = lio.find_livebridge(args.livebridge)
+    except lio.LivebridgeError as e:
+        raise SystemExit(str(e))
     scenes = args.scene or ["static_bridge", "sessile_drop", "pfhub_bm1b"]
     nps = args.np or [1]
     results = []

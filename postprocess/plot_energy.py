@@ -8,7 +8,6 @@ against t on log-log axes (t = 0 is left out) and prints F at the times given
 by --at (default 1e2 1e3 1e4; linear interpolation between output rows).
 """
 import argparse
-import csv
 import os
 import sys
 
@@ -18,19 +17,18 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+import livebridge_io as lio  # noqa: E402
+
 
 def read_energy(run_dir):
-    path = os.path.join(run_dir, "timeseries.csv")
-    t, F = [], []
-    with open(path, newline="") as f:
-        for row in csv.DictReader(f):
-            if row.get("energy", "") in ("", None):
-                continue
-            t.append(float(row["t_h"]))
-            F.append(float(row["energy"]))
-    if not t:
-        raise SystemExit(f"{path}: no energy column values")
-    return np.array(t), np.array(F)
+    try:
+        series = lio.read_timeseries(run_dir, required=("t_h", "energy"))
+    except lio.RunFileError as e:
+        raise SystemExit(str(e))
+    keep = np.isfinite(series["energy"])
+    if not np.any(keep):
+        raise SystemExit(f"{run_dir}: no energy column values")
+    return series["t_h"][keep], series["energy"][keep]
 
 
 def energy_at(t, F, when):

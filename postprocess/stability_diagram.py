@@ -25,10 +25,7 @@ bad flags, or livebridge rejected the input of every point).
 import argparse
 import concurrent.futures
 import csv
-import json
-import math
 import os
-import subprocess
 import sys
 import tempfile
 import time
@@ -40,7 +37,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
-HERE = os.path.dirname(os.path.abspath(__file__))
+import livebridge_io as lio  # noqa: E402
+
 R0_RANGE = (40.0, 250.0)
 C_RANGE = (0.1, 0.6)
 CSV_FIELDS = ("R0_um", "C", "b_um", "status", "ruptured", "t_rupture_h",
@@ -57,38 +55,21 @@ def run_point(args, R0, C, workdir):
         "Geometry/Plate gap": "0",
         "Mechanics/Contact angle": "%.10g" % args.contact_angle,
         "Time/End time": "%.10g" % args.end_time,
-        "Biology/Doubling time": "%.10g" % args.doubling_time,
-        "Biology/Proliferation depth": "%.10g" % args.proliferation_depth,
-        "Biology/Film thickness": "%.10g" % args.film_thickness,
-        "Biology/Spreading velocity": "%.10g" % args.spreading_velocity,
     }
-    command = [args.livebridge]
-    for name, value in sets.items():
-        command += ["--set", "%s=%s" % (name, value)]
-    command += ["--output", out, args.prm]
+    sets.update(args.biology_sets)
     row = {"R0_um": R0, "C": C, "b_um": 2 * R0 * (1 - C), "status": "failed",
            "ruptured": "", "t_rupture_h": "", "R1_star_um": "",
            "k_um_per_h": "", "wall_s": "", "message": ""}
     start = time.time()
     try:
-        proc = subprocess.run(command, stdout=subprocess.PIPE,
-                              stderr=subprocess.PIPE, universal_newlines=True,
-                              timeout=args.timeout)
-    except subprocess.TimeoutExpired:
-        row["message"] = "timed out after %g s" % args.timeout
+        lio.run_livebridge(args.prm, out, sets, exe=args.livebridge,
+                           timeout=args.timeout)
+        summary = lio.read_summary(out)
+    except (lio.LivebridgeError, lio.RunFileError) as e:
+        row["message"] = str(e)
         return row
-    row["wall_s"] = "%.2f" % (time.time() - start)
-    if proc.returncode != 0:
-        lines = proc.stderr.strip().splitlines()
-        row["message"] = "exit %d: %s" % (proc.returncode,
-                                          lines[-1] if lines else "")
-        return row
-    try:
-        with open(os.path.join(out, "summary.json"), encoding="utf-8") as f:
-            summary = json.load(f)
-    except (OSError, ValueError) as e:
-        row["message"] = "no summary.json: %s" % e
-        return row
+    finally:
+        row["wall_s"] = "%.2f" % (time.time() - start)
     row["status"] = "ok"
     row["b_um"] = float(summary.get("b_um", row["b_um"]))
     row["ruptured"] = bool(summary.get("ruptured"))
@@ -151,7 +132,7 @@ def write_csv(path, rows):
 
 
 def print_table(rows, args):
-    b_crit = critical_gap(args)
+    b_crit = lio.critical_gap(args.biology)
     print("quasistatic rupture map (contact angle %g°, end time %g h); "
           "b_crit = %.1f µm" % (args.contact_angle, args.end_time, b_crit))
     print("%8s %6s %8s %10s %12s %12s %12s  %s" %
@@ -162,9 +143,7 @@ def print_table(rows, args):
         return "-" if x == "" or x is None else spec % x
 
     for r in rows:
-        k_ode = (args.proliferation_depth / args.doubling_time
-                 - 2 * args.film_thickness * args.spreading_velocity
-                 / r["b_um"])
+        k_ode = lio.cylinder_k(args.biology, r["b_um"])
         result = ("FAILED" if r["status"] != "ok" else
                   "rupture" if r["ruptured"] else "no rupture")
         print("%8.1f %6.2f %8.1f %+10.3f %12s %12s %12s  %s" %
@@ -177,12 +156,6 @@ def print_table(rows, args):
           (len(rows), n_rupt, n_ok - n_rupt, len(rows) - n_ok))
 
 
-def critical_gap(args):
-    """b_crit = 2 h v_s / (alpha lambda) of the cylinder model."""
-    return (2 * args.film_thickness * args.spreading_velocity
-            * args.doubling_time / args.proliferation_depth)
-
-
 def plot(rows, args):
     plt.rcParams.update({
         "font.size": 10, "axes.labelsize": 11, "legend.fontsize": 8.5,
@@ -193,7 +166,7 @@ def plot(rows, args):
 
     # Cylinder model: k = 0 on R0 = h v_s / (alpha lambda (1 - C)); shade
     # the thinning side k < 0.
-    b_crit = critical_gap(args)
+    b_crit = lio.critical_gap(args.biology)
     C_line = np.linspace(ylim[0], ylim[1], 400)
     R0_line = b_crit / (2 * (1 - C_line))
     ax.fill_betweenx(C_line, xlim[0], np.clip(R0_line, xlim[0], xlim[1]),
@@ -208,14 +181,20 @@ def plot(rows, args):
 
     # The paper's observation (Table S1): C = 0.3-0.4, R0 = 50-200 µm tried,
     # rupture only for R0 <= 100 µm.
-    ax.add_patch(Rectangle((50, 0.3), 50, 0.1, facecolor="none",
-                           edgecolor="tab:red", hatch="////", linewidth=1.0,
-                           alpha=0.7, zorder=1,
-                           label=r"experiments, $C$ ≈ 0.3–0.4: rupture ($R_0 \leq 100$ µm)"))
-    ax.add_patch(Rectangle((100, 0.3), 100, 0.1, facecolor="none",
-                           edgecolor="tab:blue", hatch="\\\\\\\\",
-                           linewidth=1.0, alpha=0.5, zorder=1,
-                           label=r"experiments, $C$ ≈ 0.3–0.4: no rupture ($R_0 > 100$ µm)"))
+    R0_low, R0_high = lio.AGGREGATE_RADIUS_RANGE_UM
+    R0_max = lio.RUPTURE_MAX_R0_UM
+    C_low, C_high = lio.COMPRESSION_RATIO_RANGE
+    C_text = r"experiments, $C$ ≈ %g–%g: " % (C_low, C_high)
+    ax.add_patch(Rectangle((R0_low, C_low), R0_max - R0_low, C_high - C_low,
+                           facecolor="none", edgecolor="tab:red",
+                           hatch="////", linewidth=1.0, alpha=0.7, zorder=1,
+                           label=C_text + r"rupture ($R_0 \leq %g$ µm)"
+                           % R0_max))
+    ax.add_patch(Rectangle((R0_max, C_low), R0_high - R0_max, C_high - C_low,
+                           facecolor="none", edgecolor="tab:blue",
+                           hatch="\\\\\\\\", linewidth=1.0, alpha=0.5,
+                           zorder=1, label=C_text + r"no rupture ($R_0 > %g$ "
+                           "µm)" % R0_max))
 
     ok = [r for r in rows if r["status"] == "ok"]
     rupt = [r for r in ok if r["ruptured"]]
@@ -245,9 +224,10 @@ def plot(rows, args):
     ax.set_ylabel(r"compression ratio $C = 1 - b/2R_0$")
     ax.set_title(r"Bridge stability: $\theta$ = %g°, $t_d$ = %g h, "
                  r"$\lambda$ = %g µm, $h$ = %g µm, $v_s$ = %g µm/h"
-                 % (args.contact_angle, args.doubling_time,
-                    args.proliferation_depth, args.film_thickness,
-                    args.spreading_velocity), fontsize=9)
+                 % (args.contact_angle, args.biology.doubling_time,
+                    args.biology.proliferation_depth,
+                    args.biology.film_thickness,
+                    args.biology.spreading_velocity), fontsize=9)
     handles, labels = ax.get_legend_handles_labels()
     if rupt:   # a legend marker in the middle of the colour map
         handles[labels.index("quasistatic: ruptures")] = plt.Line2D(
@@ -266,32 +246,22 @@ def main():
         "plane with the cylinder model's stability line and the paper's "
         "observation.")
     parser.add_argument("--livebridge",
-                        default=os.path.join(HERE, "..", "build",
-                                             "livebridge"),
-                        help="the executable (default: ../build/livebridge "
-                        "next to this script)")
+                        help="the executable (default: $LIVEBRIDGE, else "
+                        "../build/livebridge next to this script)")
     parser.add_argument("--prm",
-                        default=os.path.join(HERE, "..", "prm", "bridge.prm"),
+                        default=os.path.join(lio.PRM_DIR, "bridge.prm"),
                         help="scene parameter file (default: prm/bridge.prm)")
-    parser.add_argument("--n-R0", type=int, default=8, metavar="N",
-                        help="grid points in R0 = 40-250 µm "
-                        "(default: %(default)s)")
-    parser.add_argument("--n-C", type=int, default=6, metavar="N",
-                        help="grid points in C = 0.1-0.6 "
-                        "(default: %(default)s)")
+    for flag, default, axis in (("--n-R0", 8, "R0 = %g-%g µm" % R0_RANGE),
+                                ("--n-C", 6, "C = %g-%g" % C_RANGE)):
+        parser.add_argument(flag, type=int, default=default, metavar="N",
+                            help="grid points in %s (default: %%(default)s)"
+                            % axis)
     parser.add_argument("--contact-angle", type=float, default=90.0,
                         metavar="DEG", help="Mechanics/Contact angle "
                         "(default: %(default)g)")
     parser.add_argument("--end-time", type=float, default=100.0, metavar="H",
                         help="Time/End time in h (default: %(default)g)")
-    parser.add_argument("--doubling-time", type=float, default=18.0,
-                        metavar="H", help="t_d (default: %(default)g)")
-    parser.add_argument("--proliferation-depth", type=float, default=42.0,
-                        metavar="UM", help="lambda (default: %(default)g)")
-    parser.add_argument("--film-thickness", type=float, default=14.0,
-                        metavar="UM", help="h (default: %(default)g)")
-    parser.add_argument("--spreading-velocity", type=float, default=20.0,
-                        metavar="UM_PER_H", help="v_s (default: %(default)g)")
+    lio.add_biology_options(parser, "the paper's %g")
     parser.add_argument("--jobs", type=int, default=2, metavar="N",
                         help="livebridge runs at a time (default: "
                         "%(default)s)")
@@ -307,10 +277,14 @@ def main():
     args = parser.parse_args()
     if args.n_R0 < 1 or args.n_C < 1 or args.jobs < 1:
         parser.error("--n-R0, --n-C and --jobs must be >= 1")
-    if not (args.doubling_time > 0 and args.proliferation_depth > 0
-            and args.end_time > 0):
-        parser.error("--doubling-time, --proliferation-depth and --end-time "
-                     "must be > 0")
+    if not args.end_time > 0:
+        parser.error("--end-time must be > 0")
+    given = lio.biology_options(args, parser)
+    args.biology = lio.Biology()._replace(**given)
+    # the runs get the biology options, so that they and the model line
+    # always use the same parameters
+    args.biology_sets = args.biology.sets(
+        [field for _, field, _, _ in lio.BIOLOGY_OPTIONS])
 
     if args.from_csv:
         try:
@@ -320,13 +294,11 @@ def main():
                   (args.from_csv, e), file=sys.stderr)
             return 2
     else:
-        args.livebridge = os.path.abspath(args.livebridge)
         args.prm = os.path.abspath(args.prm)
-        if not (os.path.isfile(args.livebridge)
-                and os.access(args.livebridge, os.X_OK)):
-            print("stability_diagram.py: error: no livebridge executable at "
-                  "%s (build it, or pass --livebridge PATH)" % args.livebridge,
-                  file=sys.stderr)
+        try:
+            args.livebridge = lio.find_livebridge(args.livebridge)
+        except lio.LivebridgeError as e:
+            print("stability_diagram.py: error: %s" % e, file=sys.stderr)
             return 2
         if not os.path.isfile(args.prm):
             print("stability_diagram.py: error: no parameter file %s" %

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Run the living-bridge scenes and compare them with the paper (issue 4).
+"""Run the living-bridge scenes and compare them with the paper.
 
     validation.py [--livebridge PATH] [--runs DIR] [--figures DIR]
                   [--jobs N] [--only PART...] [--reuse]
@@ -20,11 +20,7 @@ if a run failed, 2 on bad arguments.
 """
 import argparse
 import concurrent.futures
-import csv
-import json
-import math
 import os
-import subprocess
 import sys
 
 import matplotlib
@@ -33,10 +29,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(HERE)
-ALPHA, LAMBDA, H, VS = 1 / 18.0, 42.0, 14.0, 20.0
-B_CRIT = 2 * H * VS / (ALPHA * LAMBDA)
+import livebridge_io as lio  # noqa: E402
+
+ROOT = lio.ROOT
 CYLINDER_GAPS = (126, 160, 203, 240, 270, 300)
 # rupture map at the paper's compression (R0 [µm], C): 100 h, stop at rupture
 RUPTURE_CASES = ((80, 0.35), (100, 0.35), (120, 0.35), (140, 0.35),
@@ -47,32 +42,18 @@ def run(exe, prm, out, sets=(), reuse=False):
     """Run one scene; return (out, ok, message)."""
     if reuse and os.path.isfile(os.path.join(out, "summary.json")):
         return out, True, "reused"
-    cmd = [exe, "--output", out]
-    for s in sets:
-        cmd += ["--set", s]
-    cmd.append(os.path.join(ROOT, "prm", prm))
-    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                       text=True)
-    return out, p.returncode == 0, p.stderr.strip()[-300:]
+    try:
+        lio.run_livebridge(os.path.join(lio.PRM_DIR, prm), out, sets,
+                           exe=exe)
+    except lio.LivebridgeError as e:
+        return out, False, str(e)
+    return out, True, ""
 
 
 def read(out):
-    with open(os.path.join(out, "summary.json"), encoding="utf-8") as f:
-        summary = json.load(f)
-    columns = {}
-    with open(os.path.join(out, "timeseries.csv"), encoding="utf-8") as f:
-        rows = list(csv.DictReader(f))
-    for key in rows[0]:
-        columns[key] = np.array([float(r[key]) if r[key] not in ("", "nan")
-                                 else np.nan for r in rows])
-    return summary, columns
-
-
-def fit_k(t, R1, t_min=0.0, t_max=None):
-    mask = np.isfinite(R1) & (t >= t_min)
-    if t_max is not None:
-        mask &= t <= t_max
-    return float(np.polyfit(t[mask], R1[mask], 1)[0])
+    """(summary, timeseries) of a run."""
+    run = lio.Run(out)
+    return run.summary, run.series
 
 
 def plot_levels(runs, title, path):
@@ -104,10 +85,29 @@ def plot_levels(runs, title, path):
     plt.close(fig)
 
 
+def plot_panels(c, panels, title, path):
+    """One panel per (y label, curves) of panels against t; a curve is
+    (column, style, label); volumes (V_*) in 1e6 µm³."""
+    fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels) + 1, 4),
+                             squeeze=False)
+    for ax, (ylabel, curves) in zip(axes.flat, panels):
+        for column, style, label in curves:
+            scale = 1e-6 if column.startswith("V_") else 1.0
+            ax.plot(c["t_h"], scale * c[column], style, label=label)
+        ax.set_xlabel("t [h]")
+        ax.set_ylabel(ylabel)
+        ax.legend()
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--livebridge",
-                        default=os.path.join(ROOT, "build", "livebridge"))
+                        help="the executable (default: $LIVEBRIDGE, else "
+                        "build/livebridge)")
     parser.add_argument("--runs", default=os.path.join(ROOT, "output",
                                                        "validation"))
     parser.add_argument("--figures", default=os.path.join(ROOT, "docs",
@@ -118,9 +118,10 @@ def main():
                                  "cylinder", "rupture"))
     parser.add_argument("--reuse", action="store_true")
     args = parser.parse_args()
-    if not os.access(args.livebridge, os.X_OK):
-        print("validation.py: --livebridge %s: not an executable" %
-              args.livebridge, file=sys.stderr)
+    try:
+        args.livebridge = lio.find_livebridge(args.livebridge)
+    except lio.LivebridgeError as e:
+        print("validation.py: %s" % e, file=sys.stderr)
         return 2
     parts = args.only or ("bridge", "small", "spreading", "forced",
                           "cylinder", "rupture")
@@ -186,60 +187,49 @@ def main():
         s, c = runs["phasefield"]
         t, Rf = c["t_h"], c["R_film_bottom_um"]
         t_stop = s["t_rupture_h"] if s.get("ruptured") else t[-1]
-        ok = np.isfinite(Rf) & (t >= 5) & (t <= t_stop)
-        if ok.sum() > 2:
+        v_film = lio.fitted_slope(t, Rf, t_min=5, t_max=t_stop)
+        if np.isfinite(v_film):
             print("film front speed (5 h <= t <= t_rupture or end, bottom "
-                  "plate): %.3f µm/h" %
-                  np.polyfit(t[ok], Rf[ok], 1)[0])
+                  "plate): %.3f µm/h (paper: %g µm/h)" %
+                  (v_film, lio.SPREADING_VELOCITY_UM_PER_H))
         R2 = c["R2_um"]
         concave = np.where(np.isfinite(R2) & (R2 < 0))[0]
-        print("first R2 < 0 at t = %s h" %
-              (t[concave[0]] if len(concave) else "never"))
+        print("first R2 < 0 at t = %s h (paper: quasi-static after about "
+              "%g h)" % (t[concave[0]] if len(concave) else "never",
+                         lio.QUASI_STATIC_AFTER_H))
+        if s.get("ruptured"):
+            print("paper: R1* = %g ± %g µm; rupture only for R0 <= %g µm" %
+                  (lio.R1_STAR_UM, lio.R1_STAR_SPREAD_UM,
+                   lio.RUPTURE_MAX_R0_UM))
 
     if "spreading" in parts:
         s, c = read(os.path.join(args.runs, "spreading"))
         t = c["t_h"]
-        fig, ax = plt.subplots(1, 2, figsize=(10, 4))
-        ax[0].plot(t, c["R_film_bottom_um"], "r-", label="R_film bottom")
-        ax[0].plot(t, c["r_contact_bottom_um"], "b-", label="r_contact")
-        ax[0].set_xlabel("t [h]")
-        ax[0].set_ylabel("radius [µm]")
-        ax[0].legend()
-        ax[1].plot(t, c["V_bridge_um3"] / 1e6, "b-", label="aggregate")
-        ax[1].plot(t, c["V_film_um3"] / 1e6, "r-", label="film")
-        ax[1].set_xlabel("t [h]")
-        ax[1].set_ylabel("volume [1e6 µm³]")
-        ax[1].legend()
-        fig.suptitle("single_plate_spreading.prm: R0 = 100 µm on one plate")
-        fig.tight_layout()
-        fig.savefig(os.path.join(args.figures, "validation_spreading.png"),
-                    dpi=110)
-        plt.close(fig)
-        ok = np.isfinite(c["R_film_bottom_um"]) & (t >= 5)
+        plot_panels(c, (("radius [µm]",
+                         (("R_film_bottom_um", "r-", "R_film bottom"),
+                          ("r_contact_bottom_um", "b-", "r_contact"))),
+                        ("volume [1e6 µm³]",
+                         (("V_bridge_um3", "b-", "aggregate"),
+                          ("V_film_um3", "r-", "film")))),
+                    "single_plate_spreading.prm: R0 = 100 µm on one plate",
+                    os.path.join(args.figures, "validation_spreading.png"))
         print("\n### spreading: film front speed %.3f µm/h, top film: %s, "
               "max mass balance %.1e, wall %.1f s" % (
-                  np.polyfit(t[ok], c["R_film_bottom_um"][ok], 1)[0],
+                  lio.fitted_slope(t, c["R_film_bottom_um"], t_min=5),
                   "none" if np.all(np.isnan(c["R_film_top_um"])) else "yes",
                   s["max_mass_balance_error"], s["wall_s"]))
 
     if "forced" in parts:
         s, c = read(os.path.join(args.runs, "forced"))
-        t = c["t_h"]
-        fig, ax = plt.subplots(figsize=(6, 4))
-        ax.plot(t, c["R1_um"], "r-", label="R1")
-        ax.plot(t, c["R_neck_um"], "b-", label="R_neck")
-        ax.set_xlabel("t [h]")
-        ax.set_ylabel("radius [µm]")
-        ax.legend()
-        ax.set_title("forced_rupture.prm: plates pulled at 30 µm/h")
-        fig.tight_layout()
-        fig.savefig(os.path.join(args.figures, "validation_forced.png"),
-                    dpi=110)
-        plt.close(fig)
-        print("\n### forced: ruptured %s at t = %s h, gap at tearing %s b, "
-              "max mass balance %.1e, wall %.1f s" % (
+        plot_panels(c, (("radius [µm]", (("R1_um", "r-", "R1"),
+                                         ("R_neck_um", "b-", "R_neck"))),),
+                    "forced_rupture.prm: plates pulled at 30 µm/h",
+                    os.path.join(args.figures, "validation_forced.png"))
+        print("\n### forced: ruptured %s at t = %s h, gap at tearing %s b "
+              "(paper: about %g b), max mass balance %.1e, wall %.1f s" % (
                   s["ruptured"], s["t_rupture_h"],
-                  s.get("gap_at_tearing_over_b"), s["max_mass_balance_error"],
+                  s.get("gap_at_tearing_over_b"), lio.TEARING_GAP_OVER_B,
+                  s["max_mass_balance_error"],
                   s["wall_s"]))
 
     if "cylinder" in parts:
@@ -248,27 +238,31 @@ def main():
               " difference / (alpha lambda) | max mass balance | wall [s] |")
         print("|---|---|---|---|---|---|")
         for b in CYLINDER_GAPS:
-            s, c = read(os.path.join(args.runs, "cylinder", "b%d" % b))
-            k = fit_k(c["t_h"], c["R1_um"], t_min=1.0)
-            k_ode = ALPHA * LAMBDA - 2 * H * VS / b
+            out = os.path.join(args.runs, "cylinder", "b%d" % b)
+            s, c = read(out)
+            bio = lio.Run(out).biology
+            k = lio.fitted_slope(c["t_h"], c["R1_um"], t_min=1.0)
+            k_ode = lio.cylinder_k(bio, b)
+            growth = bio.growth_rate * bio.proliferation_depth
             gaps.append(b)
             ks.append(k)
             print("| %d | %.3f | %.3f | %+.3f | %.1e | %.1f |" % (
-                b, k, k_ode, (k - k_ode) / (ALPHA * LAMBDA),
+                b, k, k_ode, (k - k_ode) / growth,
                 s["max_mass_balance_error"], s["wall_s"]))
+        b_crit_ode = lio.critical_gap(bio)
         # k is linear in 1/b: k = A - B / b, so b_crit = B / A
         A, minus_B = np.polyfit(1 / np.array(gaps), np.array(ks), 1)[::-1]
         b_crit = -minus_B / A
         print("b_crit: PDE %.1f µm (fit k = %.3f - %.1f / b), ODE %.1f µm, "
-              "difference %+.1f %%" % (b_crit, A, -minus_B, B_CRIT,
-                                       100 * (b_crit / B_CRIT - 1)))
+              "difference %+.1f %%" % (b_crit, A, -minus_B, b_crit_ode,
+                                       100 * (b_crit / b_crit_ode - 1)))
         fig, ax = plt.subplots(figsize=(6, 4))
         bb = np.linspace(100, 320, 200)
-        ax.plot(bb, ALPHA * LAMBDA - 2 * H * VS / bb, "k--", label="ODE")
+        ax.plot(bb, lio.cylinder_k(bio, bb), "k--", label="ODE")
         ax.plot(gaps, ks, "r^", label="phase field (fit of R1(t))")
         ax.plot(bb, A + minus_B / bb, "r:", lw=0.8)
         ax.axhline(0, color="grey", lw=0.5)
-        ax.axvline(B_CRIT, color="k", lw=0.5)
+        ax.axvline(b_crit_ode, color="k", lw=0.5)
         ax.set_xlabel("b [µm]")
         ax.set_ylabel("k [µm/h]")
         ax.legend()
@@ -286,10 +280,10 @@ def main():
             if not os.path.isfile(os.path.join(out, "summary.json")):
                 print("| %d | %.2f | – | – | not run | | | |" % (R0, C))
                 continue
-            s, c = read(out)
-            b = s["b_um"]
+            rupture_run = lio.Run(out)
+            s = rupture_run.summary
             print("| %d | %.2f | %.0f | %.3f | %s | %s | %s | %.0f |" % (
-                R0, C, b, ALPHA * LAMBDA - 2 * H * VS / b, s["ruptured"],
+                R0, C, s["b_um"], rupture_run.model.k(), s["ruptured"],
                 s["t_rupture_h"],
                 None if s["R1_star_um"] is None else "%.1f" % s["R1_star_um"],
                 s["wall_s"]))

@@ -49,3 +49,17 @@ add_test(NAME pf.np2_equals_np1
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/phase_field/np2_equals_np1.sh
           $<TARGET_FILE:livebridge> ${CMAKE_SOURCE_DIR}
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# Every run saves what made it (parameters.prm, run_info.json).
+add_test(NAME run_record
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_record_test.sh
+          $<TARGET_FILE:livebridge> ${CMAKE_SOURCE_DIR}
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# postprocess/livebridge_io.py against real runs (system Python).
+add_test(NAME postprocess_io
+  COMMAND /usr/bin/python3
+          ${CMAKE_CURRENT_SOURCE_DIR}/postprocess/test_livebridge_io.py
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(postprocess_io PROPERTIES
+  ENVIRONMENT "LIVEBRIDGE=$<TARGET_FILE:livebridge>")
