@@ -2,6 +2,7 @@
 
 #include <livebridge/cylinder_model.h>
 #include <livebridge/input_error.h>
+#include <livebridge/level_check.h>
 #include <livebridge/phase_field/run.h>
 #include <livebridge/scene_driver.h>
 
@@ -115,6 +116,7 @@ namespace livebridge
                        ": parameter Model/Level = " + level +
                        ": not available in this build (ode, quasistatic, "
                        "phasefield)");
+    check_level(parameters);
     // Only now, with the input known to be good, touch the file system.
     std::filesystem::create_directories(output_directory);
     if (level == "ode")

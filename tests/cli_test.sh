@@ -50,6 +50,25 @@ expect_error "--set unparsable" "Doubling time" --set "Biology/Doubling time=fas
 expect_error "--set bad form" "Section/Name=value" --set "Aggregate radius" "$good"
 expect_error "unknown option" "--frobnicate" --frobnicate "$good"
 expect_error "no file" "no parameter file" 
+# A physics parameter that the level cannot honour, set to a value other than
+# its default (include/livebridge/level_check.h).
+expect_error "angle at ode" "Contact angle = 60: not available at Model/Level = ode" \
+  --set Model/Level=ode --set "Mechanics/Contact angle=60" "$good"
+expect_error "Korteweg with double well" "Korteweg mobility = true: not available at Model/Level = phasefield" \
+  --set "Phase field/Free energy=double well" "$good"
+expect_error "double well at ode" "Free energy = double well: not available at Model/Level = ode" \
+  --set Model/Level=ode --set "Phase field/Free energy=double well" \
+  --set "Phase field/Korteweg mobility=false" "$good"
+expect_error "planar bridge at quasistatic" "Coordinates = cartesian: not available at Model/Level = quasistatic" \
+  --set Model/Level=quasistatic --set Geometry/Coordinates=cartesian "$good"
+expect_error "contact-line friction at quasistatic" "Contact line mobility = 0.5: not available at Model/Level = quasistatic" \
+  --set Model/Level=quasistatic --set "Mechanics/Contact line mobility=0.5" "$good"
+expect_error "sessile cap at quasistatic" "Shape = sessile cap: not available at Model/Level = quasistatic" \
+  --set Model/Level=quasistatic "$src/prm/single_plate_spreading.prm"
+expect_error "angle with double well" "Contact angle = 60: not available at Model/Level = phasefield" \
+  --set "Mechanics/Contact angle=60" "$src/prm/verification/pfhub_bm1b.prm"
+expect_error "bdf2 with moving plates" "Scheme = bdf2" \
+  --set "Phase field/Time stepping/Scheme=bdf2" "$src/prm/forced_rupture.prm"
 
 # And good input works and writes the contract's files.
 rm -rf out

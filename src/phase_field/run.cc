@@ -7,6 +7,7 @@
 #include <deal.II/base/timer.h>
 
 #include <livebridge/input_error.h>
+#include <livebridge/level_check.h>
 #include <livebridge/living_bridge.h>
 #include <livebridge/phase_field/run.h>
 #include <livebridge/scene_driver.h>
@@ -37,27 +38,14 @@ namespace livebridge
       s.max_level               = pf.max_level;
       s.refinement_threshold    = pf.refinement_threshold;
       s.mobility                = pf.mobility;
+      // combinations of parameters this level cannot honour
+      check_level(parameters, "phasefield");
       if (pf.mobility == 0)
-        {
-          if (pf.free_energy != "tissue")
-            throw_input_error(parameters.source(),
-                              "Phase field/Mobility",
-                              "0",
-                              "must be > 0 with Free energy = double well "
-                              "(0 derives it from the tissue viscosity)");
-          s.mobility =
-            parameters.flow.effective_permeability(parameters.mechanics);
-        }
-      s.degree           = pf.degree;
-      s.convex_splitting = pf.scheme == "convex splitting";
-      s.bdf2             = pf.scheme == "bdf2";
-      if (s.bdf2 && parameters.geometry.plate_separation_speed > 0)
-        throw_input_error(parameters.source(),
-                          "Phase field/Time stepping/Scheme",
-                          "bdf2",
-                          "moving plates (Geometry/Plate separation speed > "
-                          "0) need Scheme = implicit (the ALE mass term is "
-                          "first order)");
+        s.mobility =
+          parameters.flow.effective_permeability(parameters.mechanics);
+      s.degree              = pf.degree;
+      s.convex_splitting    = pf.scheme == "convex splitting";
+      s.bdf2                = pf.scheme == "bdf2";
       s.linear_solver       = pf.linear_solver;
       s.reuse_factorisation = pf.reuse_factorisation;
       s.newton_tolerance    = pf.newton_tolerance;
@@ -274,7 +262,9 @@ namespace livebridge
                 << (V + V_film - V0 - bridge.grown_volume()) / V0
                 << "  cells = " << ch.n_cells() << std::endl;
           if (bridge_shape && !out.result.ruptured &&
-              (!m.R_neck || *m.R_neck < 2 * settings.epsilon))
+              (!m.R_neck ||
+               *m.R_neck < std::max(2 * settings.epsilon,
+                                    parameters.model.rupture_radius)))
             {
               out.result.ruptured  = true;
               out.result.t_rupture = t;

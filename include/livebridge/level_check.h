@@ -1,0 +1,28 @@
+#pragma once
+
+#include <livebridge/scene_parameters.h>
+
+#include <string>
+
+namespace livebridge
+{
+  /**
+   * Check that the level can honour every physics parameter of the scene.
+   * A parameter means the same at every level that can represent it (the
+   * reduced levels honour growth, films, the early spreading phase, moving
+   * plates and the rupture radius); a parameter that a level cannot honour,
+   * set to a value other than its default, is an InputError naming the
+   * parameter, its value and the level. Numerical parameters of another
+   * level (mesh, time stepping, solver, film grid, nutrient and flow
+   * models of the phase-field level at ode or quasistatic) are ignored by
+   * design and always legal. Writes nothing; call it before any output.
+   *
+   * @param level ode | quasistatic | phasefield
+   */
+  void
+  check_level(const SceneParameters &parameters, const std::string &level);
+
+  /** The same for the scene's own Model/Level. */
+  void
+  check_level(const SceneParameters &parameters);
+} // namespace livebridge
