@@ -1,3 +1,4 @@
+#include <deal.II/base/numbers.h>
 #include <deal.II/base/timer.h>
 
 #include <livebridge/cylinder_model.h>
@@ -12,14 +13,32 @@
 
 namespace livebridge
 {
+  double
+  initial_tissue_volume(const SceneParameters &parameters)
+  {
+    const auto &ic = parameters.phase_field;
+    if (ic.shape == "cylinder" && ic.cylinder_radius > 0)
+      {
+        const double R = ic.cylinder_radius, a = ic.perturbation;
+        return dealii::numbers::PI * R * R * parameters.geometry.plate_gap() *
+               (1.0 + 0.5 * a * a);
+      }
+    return parameters.geometry.initial_volume();
+  }
+
   RunResult
   run_cylinder_model(const SceneParameters &parameters,
                      const std::string     &output_directory)
   {
     dealii::Timer       timer;
-    const double        b  = parameters.geometry.plate_gap();
-    const double        V0 = parameters.geometry.initial_volume();
-    const CylinderModel model(parameters.biology, b, V0);
+    const double        b     = parameters.geometry.plate_gap();
+    const double        V0    = initial_tissue_volume(parameters);
+    const bool          films = parameters.film.active;
+    const CylinderModel model(parameters.biology,
+                              b,
+                              V0,
+                              parameters.geometry.plate_separation_speed,
+                              films);
     TimeSeriesWriter    series(output_directory + "/timeseries.csv");
 
     RunResult    result;
@@ -28,7 +47,11 @@ namespace livebridge
     result.ruptured = t_rupture >= 0.0 && t_rupture <= parameters.time.end_time;
     const double t_end = result.ruptured ? t_rupture : parameters.time.end_time;
     if (result.ruptured)
-      result.t_rupture = t_rupture;
+      {
+        result.t_rupture = t_rupture;
+        if (parameters.geometry.plate_separation_speed > 0)
+          result.tearing_gap_ratio = model.plate_gap(t_rupture) / b;
+      }
 
     const double dt    = parameters.output.interval;
     const auto n_steps = static_cast<long long>(std::floor(t_end / dt + 1e-9));
@@ -39,16 +62,19 @@ namespace livebridge
       r.R1_um            = model.radius(t);
       r.R_neck_um        = r.R1_um;
       r.r_contact_top_um = r.r_contact_bottom_um = r.R1_um;
-      r.R_film_top_um                            = r.R_film_bottom_um =
-        model.initial_radius() + parameters.biology.spreading_distance(t);
-      r.V_bridge_um3 = model.volume(t);
-      r.V_film_um3   = model.film_volume(t);
-      r.dt_h         = t - t_previous;
-      r.wall_s       = timer.wall_time();
-      t_previous     = t;
-      const double balance =
-        std::abs(*r.V_bridge_um3 + *r.V_film_um3 - V0 - model.grown_volume(t)) /
-        V0;
+      if (films)
+        {
+          r.R_film_top_um = r.R_film_bottom_um =
+            model.initial_radius() + parameters.biology.spreading_distance(t);
+          r.V_film_um3 = model.film_volume(t);
+        }
+      r.V_bridge_um3       = model.volume(t);
+      r.dt_h               = t - t_previous;
+      r.wall_s             = timer.wall_time();
+      t_previous           = t;
+      const double balance = std::abs(*r.V_bridge_um3 + model.film_volume(t) -
+                                      V0 - model.grown_volume(t)) /
+                             V0;
       result.max_mass_balance_error =
         std::max(result.max_mass_balance_error, balance);
       series.append(r);

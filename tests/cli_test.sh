@@ -78,6 +78,24 @@ if "$exe" --output out --set "Model/Level=ode" "$good" >stdout 2>stderr &&
 else
   echo "FAIL [good input runs]: $(cat stderr)"; fail=1
 fi
+# The bridge scenes, which set parameters of the phase-field level, run at
+# the reduced levels too; pulled apart at the quasi-static level, the bridge
+# tears and the summary gives the gap at tearing (last run).
+for run in bridge:quasistatic small_bridge:quasistatic forced_rupture:ode \
+           forced_rupture:quasistatic; do
+  prm=${run%%:*} level=${run##*:}
+  rm -rf out
+  if ! "$exe" --output out --set "Model/Level=$level" "$src/prm/$prm.prm" \
+       >stdout 2>stderr; then
+    echo "FAIL [$prm.prm at $level]: $(cat stderr)"; fail=1
+  fi
+done
+if grep -q '"ruptured": true' out/summary.json &&
+   grep -Eq '"gap_at_tearing_over_b": 1\.[0-9]+' out/summary.json; then
+  echo "ok   [forced_rupture.prm tears at quasistatic]: $(grep gap_at out/summary.json)"
+else
+  echo "FAIL [forced_rupture.prm tears at quasistatic]: $(cat out/summary.json)"; fail=1
+fi
 # A run that fails (Newton cannot converge in one iteration and the step may
 # not shrink) exits 1 with one line saying why and keeps what it had: the
 # initial output, timeseries.csv, summary.json and the reason in

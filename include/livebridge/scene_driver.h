@@ -17,6 +17,15 @@ namespace livebridge
             const std::string     &output_directory,
             std::ostream          &log);
 
+  /**
+   * Tissue volume of the initial condition [µm^3], from which the reduced
+   * levels start: V0 = 4/3 pi R0^3, or for Initial condition/Shape =
+   * cylinder with a Cylinder radius R > 0 the volume pi R^2 b (1 + a^2/2)
+   * of that cylinder (a: Perturbation), as at the phase-field level.
+   */
+  double
+  initial_tissue_volume(const SceneParameters &parameters);
+
   /** The ODE level (the paper's cylinder model). */
   RunResult
   run_cylinder_model(const SceneParameters &parameters,
