@@ -36,13 +36,16 @@ namespace livebridge
                       Patterns::Double(0.0, 1.0e3));
     prm.add_parameter("Early phase duration",
                       early_phase_duration,
-                      "[h] Duration of the early spreading phase; 0 switches "
+                      "[h] Duration of the early spreading phase (film speed "
+                      "Early spreading velocity, at every level); 0 switches "
                       "it off, so that v_s is constant as in the paper's eq. "
                       "(2). Paper: 10 h.",
                       Patterns::Double(0.0, 1.0e4));
     prm.add_parameter("Growth",
                       growth,
-                      "Switch cell growth on or off (phase-field level).",
+                      "Switch cell growth on or off, at every level (false: "
+                      "no growth term; the cylinder model's k is then "
+                      "-2 h v_s / b).",
                       Patterns::Bool());
     prm.leave_subsection();
   }

@@ -37,7 +37,8 @@ namespace livebridge
       "2 pi r_c h (v_s - dr_c/dt) from the bridge, the kinematic flux "
       "through the moving root) or 'retracts' (they retract into the bridge: "
       "the film takes exactly 2 pi r_c h v_s, the cylinder model's loss term, "
-      "and the freed plate area starts bare).",
+      "and the freed plate area starts bare). Phase-field level only: the "
+      "reduced levels always take 2 pi r_c h v_s per plate, as 'retracts'.",
       Patterns::Selection("leaves film|retracts"));
     prm.add_parameter(
       "Plate film",
@@ -52,9 +53,10 @@ namespace livebridge
       Patterns::Selection("planar|radial"));
     prm.add_parameter("Active",
                       active,
-                      "Phase-field level: a spreading film on every plate "
-                      "that carries a bridge foot, fed from the foot's edge "
-                      "(false: no film, for closed capillary scenes).",
+                      "A spreading film on every plate that carries a bridge "
+                      "foot, fed from the foot's edge, at every level (false: "
+                      "no film and no loss to it, for closed capillary "
+                      "scenes; the cylinder model's k is then alpha lambda).",
                       Patterns::Bool());
     prm.leave_subsection();
   }

@@ -20,7 +20,8 @@ namespace livebridge
                       coordinates,
                       "For Dimension = 2: 'axisymmetric' solves on the (r,z) "
                       "half-plane with r-weighted integrals, 'cartesian' on a "
-                      "plane (a planar bridge). Ignored in 3D.",
+                      "plane (a planar bridge; phase-field level only, an "
+                      "input error at ode and quasistatic). Ignored in 3D.",
                       Patterns::Selection("axisymmetric|cartesian"));
     prm.add_parameter("Aggregate radius",
                       aggregate_radius,
@@ -48,10 +49,14 @@ namespace livebridge
     prm.add_parameter(
       "Plate separation speed",
       plate_separation_speed,
-      "[µm/h] The gap widens as b(t) = b + speed t (phase-field level: the "
-      "mesh is stretched between the plates with the matching ALE term), to "
-      "pull a bridge apart as in the paper's Fig. 2i; the summary reports the "
-      "gap at tearing in units of the initial b. 0: fixed plates. Range 0-1e4.",
+      "[µm/h] The gap widens as b(t) = b + speed t, to pull a bridge apart as "
+      "in the paper's Fig. 2i; the summary reports the gap at tearing "
+      "(rupture) in units of the initial b (gap_at_tearing_over_b). Level "
+      "ode: a cylinder of volume pi R1^2 b(t) (closed form; it tears only at "
+      "Model/Rupture radius); quasistatic: the Young-Laplace bridge at gap "
+      "b(t), torn when its volume falls below the stability limit V_min(b(t)) "
+      "= V_min(b) (b(t)/b)^3; phasefield: the mesh is stretched between the "
+      "plates with the matching ALE term. 0: fixed plates. Range 0-1e4.",
       Patterns::Double(0.0, 1.0e4));
     prm.leave_subsection();
   }

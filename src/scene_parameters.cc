@@ -17,12 +17,25 @@ namespace livebridge
       level,
       "Level of fidelity: 'ode' (the paper's cylinder model, eq. 2), "
       "'quasistatic' (volume balance + axisymmetric Young-Laplace shape with "
-      "its capillary stability limit), 'phasefield' (the PDE model).",
+      "its capillary stability limit), 'phasefield' (the PDE model). Every "
+      "physics parameter means the same at every level that can represent "
+      "it; one that a level cannot honour, set to a value other than its "
+      "default, is an input error (see the parameter). The reduced levels "
+      "ignore the numerics and transport models of the phase-field level "
+      "(sections Mesh, Flow, Nutrient, Phase field but its Free energy; "
+      "Model/Flow, "
+      "Film/Diffusivity, Mesh spacing, Plate film, Geometry/Domain radius, "
+      "Dimension, Mechanics/Viscosity): they are its fast-relaxation limit, "
+      "in which the shape is the capillary equilibrium at every instant.",
       Patterns::Selection("ode|quasistatic|phasefield"));
     prm.add_parameter("Rupture radius",
                       rupture_radius,
-                      "[µm] Level ode: the bridge ruptures when R1 falls to "
-                      "this radius (0: when it vanishes).",
+                      "[µm] The bridge ruptures when its neck (smallest "
+                      "radius; R1 of the cylinder at level ode) falls to this "
+                      "radius (0: at level ode when R1 vanishes). The "
+                      "quasistatic level also ruptures when the shape loses "
+                      "capillary stability, the phase-field level when the "
+                      "neck falls below 2 eps: whichever comes first.",
                       Patterns::Double(0.0, 1.0e4));
     prm.add_parameter("Stop at rupture",
                       stop_at_rupture,

@@ -24,7 +24,7 @@ namespace livebridge
     double early_spreading_velocity = 14.0;
     /** Duration of the early spreading phase [h]; 0 switches it off. */
     double early_phase_duration = 0.0;
-    /** Growth on/off (phase-field level; the reduced models always grow). */
+    /** Growth on/off (every level). */
     bool growth = true;
 
     void

@@ -19,7 +19,7 @@ namespace livebridge
     double diffusivity = 0.0;
     /** Spacing of the radial film mesh and of the plate film grid [µm]. */
     double mesh_spacing = 2.0;
-    /** Films on the plates at the phase-field level. */
+    /** Films on the plates (every level). */
     bool active = true;
     /** "leaves film" | "retracts": plate area a receding foot frees. */
     std::string receding_foot = "leaves film";

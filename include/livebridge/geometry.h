@@ -26,7 +26,7 @@ namespace livebridge
     double plate_gap_input = 0.0;
     /** Radius at which the phase-field domain is truncated [µm]. */
     double domain_radius = 400.0;
-    /** Speed at which the plates move apart [µm/h] (phase-field level). */
+    /** Speed at which the plates move apart [µm/h] (every level). */
     double plate_separation_speed = 0.0;
 
     void

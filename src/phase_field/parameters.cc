@@ -18,7 +18,10 @@ namespace livebridge
         "with sigma = Mechanics/Surface tension, theta = Mechanics/Contact "
         "angle, eps = 'Interface width' (1-D profile (1+tanh(x/eps))/2 of "
         "tension sigma). 'double well': f = A (phi-c_alpha)^2 (c_beta-phi)^2, "
-        "gradient coefficient kappa, no wetting energy (community benchmarks).",
+        "gradient coefficient kappa, no wetting energy (community benchmarks; "
+        "phase-field level only, an input error at ode and quasistatic; with "
+        "it Mechanics/Contact angle and Surface tension must keep their "
+        "defaults and Korteweg mobility must be false).",
         Patterns::Selection("tissue|double well"));
       prm.add_parameter("Interface width",
                         interface_width,
@@ -48,7 +51,8 @@ namespace livebridge
         "relax in about eta R/sigma without the time-step limit of an "
         "explicit capillary force, and the medium (s = 0) keeps only the "
         "small constant Mobility, so tissue does not dissolve into it. See "
-        "docs/model.md.",
+        "docs/model.md. Tissue free energy only: an input error with 'double "
+        "well'.",
         Patterns::Bool());
       prm.add_parameter("Double well height",
                         well_height,
@@ -178,7 +182,8 @@ namespace livebridge
         "[1/(h mN/m)] Gamma_w of the dynamic wetting condition on the plates, "
         "d phi/dt = -Gamma_w (3 sigma eps d_n phi - 6 sigma cos(theta) "
         "phi (1-phi)) (phase-field level). 0 means infinite: the static "
-        "condition. Small values slow the contact line down.",
+        "condition. Small values slow the contact line down. The reduced "
+        "levels have static wetting: a value > 0 is an input error there.",
         Patterns::Double(0.0, 1e12));
       prm.leave_subsection();
 
@@ -246,7 +251,9 @@ namespace livebridge
         "angle'), 'cosine' (PFHub 1 field "
         "c0 + a (cos(0.105x)cos(0.11y) + (cos(0.13x)cos(0.087y))^2 + "
         "cos(0.025x-0.15y)cos(0.07x-0.02y)) with x, y measured from the "
-        "lower left corner).",
+        "lower left corner). The reduced levels start from the equilibrium "
+        "bridge of the same volume; 'sessile cap' and 'cosine' are not "
+        "bridges and an input error there.",
         Patterns::Selection("compressed sphere|cylinder|sessile cap|cosine"));
       prm.add_parameter("Perturbation",
                         perturbation,
@@ -260,7 +267,9 @@ namespace livebridge
                         "[µm] Cylinder: its mean radius; 0 takes "
                         "sqrt(V0/(pi b)) from Geometry/Aggregate radius "
                         "(slender cylinders, b/R > 2.4, need this since R0 "
-                        "must exceed b/2). Range 0-1e4.",
+                        "must exceed b/2). A radius R > 0 sets the tissue "
+                        "volume pi R^2 b (1 + a^2/2) at every level. Range "
+                        "0-1e4.",
                         Patterns::Double(0.0, 1e4));
       prm.add_parameter("Cap angle",
                         cap_angle,
