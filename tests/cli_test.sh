@@ -50,6 +50,25 @@ expect_error "--set unparsable" "Doubling time" --set "Biology/Doubling time=fas
 expect_error "--set bad form" "Section/Name=value" --set "Aggregate radius" "$good"
 expect_error "unknown option" "--frobnicate" --frobnicate "$good"
 expect_error "no file" "no parameter file" 
+# A physics parameter that the level cannot honour, set to a value other than
+# its default (include/livebridge/level_check.h).
+expect_error "angle at ode" "Contact angle = 60: not available at Model/Level = ode" \
+  --set Model/Level=ode --set "Mechanics/Contact angle=60" "$good"
+expect_error "Korteweg with double well" "Korteweg mobility = true: not available at Model/Level = phasefield" \
+  --set "Phase field/Free energy=double well" "$good"
+expect_error "double well at ode" "Free energy = double well: not available at Model/Level = ode" \
+  --set Model/Level=ode --set "Phase field/Free energy=double well" \
+  --set "Phase field/Korteweg mobility=false" "$good"
+expect_error "planar bridge at quasistatic" "Coordinates = cartesian: not available at Model/Level = quasistatic" \
+  --set Model/Level=quasistatic --set Geometry/Coordinates=cartesian "$good"
+expect_error "contact-line friction at quasistatic" "Contact line mobility = 0.5: not available at Model/Level = quasistatic" \
+  --set Model/Level=quasistatic --set "Mechanics/Contact line mobility=0.5" "$good"
+expect_error "sessile cap at quasistatic" "Shape = sessile cap: not available at Model/Level = quasistatic" \
+  --set Model/Level=quasistatic "$src/prm/single_plate_spreading.prm"
+expect_error "angle with double well" "Contact angle = 60: not available at Model/Level = phasefield" \
+  --set "Mechanics/Contact angle=60" "$src/prm/verification/pfhub_bm1b.prm"
+expect_error "bdf2 with moving plates" "Scheme = bdf2" \
+  --set "Phase field/Time stepping/Scheme=bdf2" "$src/prm/forced_rupture.prm"
 
 # And good input works and writes the contract's files.
 rm -rf out
@@ -58,6 +77,24 @@ if "$exe" --output out --set "Model/Level=ode" "$good" >stdout 2>stderr &&
   echo "ok   [good input runs]"
 else
   echo "FAIL [good input runs]: $(cat stderr)"; fail=1
+fi
+# The bridge scenes, which set parameters of the phase-field level, run at
+# the reduced levels too; pulled apart at the quasi-static level, the bridge
+# tears and the summary gives the gap at tearing (last run).
+for run in bridge:quasistatic small_bridge:quasistatic forced_rupture:ode \
+           forced_rupture:quasistatic; do
+  prm=${run%%:*} level=${run##*:}
+  rm -rf out
+  if ! "$exe" --output out --set "Model/Level=$level" "$src/prm/$prm.prm" \
+       >stdout 2>stderr; then
+    echo "FAIL [$prm.prm at $level]: $(cat stderr)"; fail=1
+  fi
+done
+if grep -q '"ruptured": true' out/summary.json &&
+   grep -Eq '"gap_at_tearing_over_b": 1\.[0-9]+' out/summary.json; then
+  echo "ok   [forced_rupture.prm tears at quasistatic]: $(grep gap_at out/summary.json)"
+else
+  echo "FAIL [forced_rupture.prm tears at quasistatic]: $(cat out/summary.json)"; fail=1
 fi
 # A run that fails (Newton cannot converge in one iteration and the step may
 # not shrink) exits 1 with one line saying why and keeps what it had: the

@@ -6,6 +6,7 @@
 #include <deal.II/base/mpi.h>
 
 #include <livebridge/input_error.h>
+#include <livebridge/level_check.h>
 #include <livebridge/living_bridge.h>
 #include <livebridge/phase_field/initial_shape.h>
 #include <livebridge/phase_field/run.h>
@@ -41,29 +42,13 @@ namespace livebridge
       const bool   tissue       = pf.free_energy == "tissue";
       const double permeability =
         parameters.flow.effective_permeability(parameters.mechanics);
-      s.mobility.constant = pf.mobility;
-      if (pf.mobility == 0)
-        {
-          if (!tissue)
-            throw_input_error(parameters.source(),
-                              "Phase field/Mobility",
-                              "0",
-                              "must be > 0 with Free energy = double well "
-                              "(0 derives it from the tissue viscosity)");
-          s.mobility.constant = permeability;
-        }
+      // combinations of parameters this level cannot honour
+      check_level(parameters, "phasefield");
+      s.mobility.constant = pf.mobility == 0 ? permeability : pf.mobility;
       if (tissue && pf.korteweg_mobility)
         s.mobility.tissue = permeability;
-      s.degree = pf.degree;
-      s.scheme = pf.scheme;
-      if (!create_time_scheme(pf.scheme)->supports_moving_plates() &&
-          parameters.geometry.plate_separation_speed > 0)
-        throw_input_error(parameters.source(),
-                          "Phase field/Time stepping/Scheme",
-                          pf.scheme,
-                          "moving plates (Geometry/Plate separation speed > "
-                          "0) need Scheme = implicit (the ALE mass term is "
-                          "first order)");
+      s.degree                = pf.degree;
+      s.scheme                = pf.scheme;
       s.contact_line_mobility = pf.contact_line_mobility;
       s.linear_solver         = pf.linear_solver;
       s.reuse_factorisation   = pf.reuse_factorisation;
@@ -129,13 +114,15 @@ namespace livebridge
 
         LivingBridge<dim> bridge(parameters, ch, settings.plate_gap);
         RunRecorder<dim>  recorder(parameters, ch, bridge, dir, log);
-        RuptureDetector   rupture(pf.shape == "compressed sphere" ||
+        // ruptured: the neck below 2 eps (or below Model/Rupture radius)
+        RuptureDetector rupture(pf.shape == "compressed sphere" ||
                                   pf.shape == "cylinder",
-                                settings.energy->interface_width(),
+                                std::max(2 * settings.energy->interface_width(),
+                                         parameters.model.rupture_radius),
                                 settings.plate_gap,
                                 parameters.geometry.plate_separation_speed > 0);
-        const auto        scheme = create_time_scheme(pf.scheme);
-        StepHooks         hooks;
+        const auto      scheme = create_time_scheme(pf.scheme);
+        StepHooks       hooks;
         hooks.open    = bridge.active();
         hooks.prepare = [&](double t, double dt) {
           bridge.prepare_step(t, dt);

@@ -87,12 +87,12 @@ namespace livebridge
     }
 
     RuptureDetector::RuptureDetector(const bool   bridge_shape,
-                                     const double epsilon,
+                                     const double neck_threshold,
                                      const double initial_gap,
                                      const bool   moving_plates)
         : bridge_shape(bridge_shape)
         , moving_plates(moving_plates)
-        , threshold(2 * epsilon)
+        , threshold(neck_threshold)
         , initial_gap(initial_gap)
         , t_rupture(std::numeric_limits<double>::quiet_NaN())
         , gap_ratio(std::numeric_limits<double>::quiet_NaN())

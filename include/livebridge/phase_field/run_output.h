@@ -77,14 +77,15 @@ namespace livebridge
 
     /**
      * Rupture of a bridge-shaped run: the tissue no longer joins the plates
-     * once the neck R_neck is below 2 eps (or gone). Records the time and,
-     * for plates pulled apart, the gap at tearing over the initial gap.
+     * once the neck R_neck is below @p neck_threshold (or gone). Records the
+     * time and, for plates pulled apart, the gap at tearing over the initial
+     * gap.
      */
     class RuptureDetector
     {
     public:
       RuptureDetector(bool   bridge_shape,
-                      double epsilon,
+                      double neck_threshold,
                       double initial_gap,
                       bool   moving_plates);
 
