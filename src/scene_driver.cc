@@ -138,12 +138,7 @@ namespace livebridge
   {
     dealii::Timer timer;
     RunResult     result;
-    const auto   &level = parameters.model.level;
-    if (level != "ode" && level != "quasistatic" && level != "phasefield")
-      throw InputError(parameters.source() +
-                       ": parameter Model/Level = " + level +
-                       ": not available in this build (ode, quasistatic, "
-                       "phasefield)");
+    const auto   &level = parameters.model.level; // the prm pattern checks it
     check_level(parameters);
     // Only now, with the input known to be good, touch the file system.
     std::filesystem::create_directories(output_directory);

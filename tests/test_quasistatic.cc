@@ -350,6 +350,8 @@ TEST(Quasistatic, CylinderInitialConditionSetsTheVolume)
       EXPECT_NEAR(ts.at("R1_um")[0], 50, 1e-6);
       EXPECT_EQ(r.ruptured, gap > 50 * PI);
       if (r.ruptured)
-        EXPECT_EQ(r.t_rupture, 0.0);
+        {
+          EXPECT_EQ(r.t_rupture, 0.0);
+        }
     }
 }

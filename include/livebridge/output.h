@@ -29,7 +29,8 @@ namespace livebridge
   void
   write_file_atomically(const std::string &path, const std::string &contents);
 
-  /** One row of timeseries.csv (docs/model.md §4.2); empty optionals print empty. */
+  /** One row of timeseries.csv (docs/model.md §4.2); empty optionals print
+   * empty. */
   struct ObservableRecord
   {
     double                t_h = 0.0;

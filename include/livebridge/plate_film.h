@@ -11,13 +11,12 @@
 namespace livebridge
 {
   /**
-   * The active spreading film on one plate of a 3D scene (docs/model.md §3.3): the
-   * monolayer density rho(x, y, t) in [0, 1] on the plate obeys
-   *   d_t rho + div(rho v) = D_f Lap rho + alpha rho (1 - rho),
-   * |v| = v_s pointing away from the bridge foot (the plate area the bridge
-   * touches), with rho = 1 under the foot: the film is rooted along the
-   * whole edge of a foot of any shape and fed by the flux h v_s per unit
-   * length of it.
+   * The active spreading film on one plate of a 3D scene (docs/model.md §3.3):
+   * the monolayer density rho(x, y, t) in [0, 1] on the plate obeys d_t rho +
+   * div(rho v) = D_f Lap rho + alpha rho (1 - rho), |v| = v_s pointing away
+   * from the bridge foot (the plate area the bridge touches), with rho = 1
+   * under the foot: the film is rooted along the whole edge of a foot of any
+   * shape and fed by the flux h v_s per unit length of it.
    *
    * Grid: uniform Cartesian cells of side dx = Film/Mesh spacing on the
    * square [-L, L]^2 about the axis (L as RadialFilm's r_max: as far as the

@@ -101,7 +101,8 @@ namespace livebridge
       double old_mass_scale = 1.0;
     };
 
-    /** Shape measures of the phi = 1/2 surface (docs/model.md §4.2), all ranks. */
+    /** Shape measures of the phi = 1/2 surface (docs/model.md §4.2), all ranks.
+     */
     struct ShapeMeasures
     {
       std::optional<double> R1, R_neck, R2, r_contact_top, r_contact_bottom;

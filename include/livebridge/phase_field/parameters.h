@@ -11,8 +11,9 @@ namespace livebridge
   namespace phase_field
   {
     /**
-     * Parameters of the phase-field level (docs/model.md §3, docs/numerics.md) that no other
-     * module owns: the Cahn-Hilliard model ("Phase field"), the mesh
+     * Parameters of the phase-field level (docs/model.md §3, docs/numerics.md)
+     * that no other module owns: the Cahn-Hilliard model ("Phase field"), the
+     * mesh
      * ("Mesh"), the time stepping ("Phase field/Time stepping"), the initial
      * state ("Initial condition") and the contact-line friction
      * ("Mechanics/Contact line mobility"). Units: µm, h, mN/m.
