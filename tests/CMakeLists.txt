@@ -25,7 +25,8 @@ add_test(NAME cli_bad_input
 
 add_test(NAME parameter_docs
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_parameter_docs.sh
-          $<TARGET_FILE:livebridge> ${CMAKE_SOURCE_DIR})
+          $<TARGET_FILE:livebridge> ${CMAKE_SOURCE_DIR}
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(cli_bad_input parameter_docs PROPERTIES LABELS "cli;fast")
 
 # Phase-field core: GoogleTest with an MPI-initialising main, so

@@ -9,8 +9,9 @@ fi
 exe=$1
 src=$2
 doc=$src/docs/parameters.md
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+# outputs in the build tree (ctest's working directory), kept for a look
+work=$PWD/output/check_parameter_docs
+rm -rf "$work" && mkdir -p "$work"
 
 if ! bash "$src/scripts/update-parameter-docs" --output "$work/parameters.md" \
        "$exe" >/dev/null; then

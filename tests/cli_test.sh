@@ -4,8 +4,9 @@
 set -u
 exe=$1
 src=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+# outputs in the build tree (ctest's working directory), kept for a look
+work=$PWD/output/cli_test
+rm -rf "$work" && mkdir -p "$work"
 cd "$work"
 fail=0
 good=$src/prm/bridge.prm

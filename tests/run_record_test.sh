@@ -5,8 +5,9 @@
 set -u
 exe=$1
 src=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+# outputs in the build tree (ctest's working directory), kept for a look
+work=$PWD/output/run_record_test
+rm -rf "$work" && mkdir -p "$work"
 cd "$work"
 fail=0
 ok() { echo "ok   [$1]"; }

@@ -28,7 +28,7 @@ class RealRuns(unittest.TestCase):
 
     @classmethod
     def setUpClass(cls):
-        cls.work = tempfile.TemporaryDirectory(prefix="livebridge_io_test_")
+        cls.work = tempfile.TemporaryDirectory(prefix="livebridge_io_test_", dir=os.getcwd())
         biology = {"Biology/Doubling time": "21",
                    "Biology/Proliferation depth": "35",
                    "Biology/Film thickness": "12",
@@ -163,7 +163,7 @@ class RealRuns(unittest.TestCase):
         self.assertEqual(float(series["R1_um"][3]), float(rows[3][R1]))
 
     def test_timeseries_errors(self):
-        with tempfile.TemporaryDirectory() as d:
+        with tempfile.TemporaryDirectory(dir=os.getcwd()) as d:
             path = os.path.join(d, "timeseries.csv")
             for text in ("t_h,R1_um\n1,2\n3\n", "t_h,R1_um\n1,x\n",
                          "R1_um\n1\n2\n", "t_h,R1_um\n"):
