@@ -87,11 +87,14 @@ def plot_levels(runs, title, path):
 
 def plot_panels(c, panels, title, path):
     """One panel per (y label, curves) of panels against t; a curve is
-    (column, style, label); volumes (V_*) in 1e6 µm³."""
+    (column, style, label), left out if the run has no such column; volumes
+    (V_*) in 1e6 µm³."""
     fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels) + 1, 4),
                              squeeze=False)
     for ax, (ylabel, curves) in zip(axes.flat, panels):
         for column, style, label in curves:
+            if column not in c:
+                continue
             scale = 1e-6 if column.startswith("V_") else 1.0
             ax.plot(c["t_h"], scale * c[column], style, label=label)
         ax.set_xlabel("t [h]")
@@ -209,7 +212,8 @@ def main():
                          (("R_film_bottom_um", "r-", "R_film bottom"),
                           ("r_contact_bottom_um", "b-", "r_contact"))),
                         ("volume [1e6 µm³]",
-                         (("V_bridge_um3", "b-", "aggregate"),
+                         (("V_bridge_um3", "b-", "aggregate (phi > 1/2)"),
+                          ("V_tissue_um3", "b--", "tissue (int phi)"),
                           ("V_film_um3", "r-", "film")))),
                     "single_plate_spreading.prm: R0 = 100 µm on one plate",
                     os.path.join(args.figures, "validation_spreading.png"))

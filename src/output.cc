@@ -70,7 +70,7 @@ namespace livebridge
   {
     return "t_h,R1_um,R_neck_um,R2_um,r_contact_top_um,r_contact_bottom_um,"
            "R_film_top_um,R_film_bottom_um,V_bridge_um3,V_film_um3,energy,"
-           "dt_h,n_cells,n_dofs,wall_s";
+           "dt_h,n_cells,n_dofs,wall_s,V_tissue_um3";
   }
 
   void
@@ -100,7 +100,8 @@ namespace livebridge
                               &r.dt_h,
                               &r.n_cells,
                               &r.n_dofs,
-                              &r.wall_s})
+                              &r.wall_s,
+                              &r.V_tissue_um3})
           cell(*v);
         out << '\n';
       }

@@ -317,6 +317,7 @@ namespace livebridge
           r.V_film_um3       = y[2];
         }
       r.V_bridge_um3 = y[0];
+      r.V_tissue_um3 = y[0];
       r.energy       = sigma * (p.free_area - std::cos(theta) * 2.0 * PI *
                                           p.contact_radius * p.contact_radius);
       r.dt_h = series.records().empty() ? 0.0 : t - series.records().back().t_h;

@@ -70,6 +70,7 @@ namespace livebridge
           r.V_film_um3 = model.film_volume(t);
         }
       r.V_bridge_um3       = model.volume(t);
+      r.V_tissue_um3       = r.V_bridge_um3;
       r.dt_h               = t - t_previous;
       r.wall_s             = timer.wall_time();
       t_previous           = t;
@@ -120,6 +121,7 @@ namespace livebridge
     s.add("R1_star_um", radius_before_rupture(records, result));
     s.add("k_um_per_h", thinning_velocity(records, result));
     s.add("max_mass_balance_error", result.max_mass_balance_error);
+    s.add("max_bridge_volume_defect", result.max_bridge_volume_defect);
     if (parameters.geometry.plate_separation_speed > 0)
       s.add("gap_at_tearing_over_b",
             std::isfinite(result.tearing_gap_ratio)

@@ -32,12 +32,16 @@ if "$exe" --output second elsewhere/parameters.prm >stdout 2>stderr; then
 else
   bad "rerun from parameters.prm" "$(cat stderr)"
 fi
-# Same results: timeseries.csv but for its last column (wall_s), summary.json
-# but for wall_s.
+# Same results: timeseries.csv but for its wall_s column, summary.json but
+# for wall_s.
+without_wall() {
+  awk -F, -v OFS=, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "wall_s") w = i }
+                    { $w = ""; print }' "$1"
+}
 if [ -s second/timeseries.csv ] &&
-   [ "$(head -1 first/timeseries.csv | awk -F, '{print $NF}')" = wall_s ] &&
-   cmp -s <(cut -d, -f1-14 first/timeseries.csv) \
-          <(cut -d, -f1-14 second/timeseries.csv) &&
+   head -1 first/timeseries.csv | grep -q wall_s &&
+   cmp -s <(without_wall first/timeseries.csv) \
+          <(without_wall second/timeseries.csv) &&
    cmp -s <(grep -v wall_s first/summary.json) \
           <(grep -v wall_s second/summary.json); then
   ok "the rerun gives the same results"

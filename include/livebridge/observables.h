@@ -15,8 +15,11 @@ namespace livebridge
     bool      ruptured  = false;
     double    t_rupture = std::numeric_limits<double>::quiet_NaN();
     long long steps     = 0;
-    /** max over the run of |V_bulk + V_film - V_0 - int growth| / V_0 */
+    /** max over the run of |V_tissue + V_film - V_0 - int growth| / V_0 */
     double max_mass_balance_error = 0.0;
+    /** max over the outputs before rupture of |V_bridge - V_tissue| /
+     *  V_tissue: the tissue outside the region phi > 1/2 (phase field). */
+    double max_bridge_volume_defect = 0.0;
     /** Gap at rupture over the initial gap (plates pulled apart only). */
     double tearing_gap_ratio = std::numeric_limits<double>::quiet_NaN();
   };

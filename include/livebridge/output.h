@@ -37,6 +37,9 @@ namespace livebridge
     std::optional<double> R1_um, R_neck_um, R2_um, r_contact_top_um,
       r_contact_bottom_um, R_film_top_um, R_film_bottom_um, V_bridge_um3,
       V_film_um3, energy, dt_h, n_cells, n_dofs, wall_s;
+    /** int phi: the tissue the budget conserves (V_bridge is the region
+     *  phi > 1/2; in the sharp-interface limit the two agree). */
+    std::optional<double> V_tissue_um3;
   };
 
   /**

@@ -47,6 +47,34 @@ namespace livebridge
 
     template <int dim>
     double
+    CahnHilliard<dim>::tissue_region_volume() const
+    {
+      // equal-weight midpoints of m^dim sub-cells: the weight of a point is
+      // its sub-cell's share of the cell
+      const QIterated<dim> sub_cells(QMidpoint<1>(), dim == 2 ? 8 : 4);
+      FEValues<dim>        fe_values(fe,
+                              sub_cells,
+                              update_values | update_quadrature_points |
+                                update_JxW_values);
+      std::vector<double>  phi(sub_cells.size());
+      const FEValuesExtractors::Scalar phi_x(0);
+      const double                     level =
+        0.5 * (settings.energy->c_alpha() + settings.energy->c_beta());
+      double V = 0;
+      for (const auto &cell : dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            fe_values.reinit(cell);
+            fe_values[phi_x].get_function_values(solution, phi);
+            for (unsigned int q = 0; q < sub_cells.size(); ++q)
+              if (phi[q] > level)
+                V += weight(fe_values.quadrature_point(q)) * fe_values.JxW(q);
+          }
+      return geometric_factor() * Utilities::MPI::sum(V, mpi_communicator);
+    }
+
+    template <int dim>
+    double
     CahnHilliard<dim>::integrate_source(const std::vector<double> &source) const
     {
       if (source.empty())

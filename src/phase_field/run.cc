@@ -142,6 +142,10 @@ namespace livebridge
         const auto   record = [&]() {
           out.final_shape = recorder.record(t, last_dt);
           rupture.check(out.final_shape, t, bridge.gap());
+          if (!rupture.ruptured())
+            out.result.max_bridge_volume_defect =
+              std::max(out.result.max_bridge_volume_defect,
+                       recorder.last_volume_defect());
         };
         record();
         bool        stop = false, stopped_at_pinch_off = false;

@@ -50,7 +50,9 @@ namespace livebridge
       r.R_film_top_um       = bridge.film_front(1);
       const double V        = ch.volume();
       const double V_film   = bridge.film_volume();
-      r.V_bridge_um3        = V;
+      r.V_bridge_um3        = ch.tissue_region_volume();
+      r.V_tissue_um3        = V;
+      volume_defect         = std::abs(*r.V_bridge_um3 - V) / std::abs(V);
       if (parameters.film.active)
         r.V_film_um3 = V_film;
       r.energy             = ch.energy();

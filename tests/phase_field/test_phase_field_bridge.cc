@@ -1,7 +1,9 @@
 // Static capillary bridges: the phase-field equilibrium from a compressed
 // sphere matches the axisymmetric Young-Laplace bridge of the same
 // (sharp-interface) volume, gap and contact angle: R1 and r_contact within
-// 2 %, R2 of the right sign; volume conserved to 1e-10 and energy monotone.
+// 2 %, R2 of the right sign; volume conserved to 1e-10 and energy monotone;
+// V_bridge (the region phi > 1/2) is the aggregate's volume at the start and
+// the contour's volume at the end.
 #include <deal.II/base/numbers.h>
 
 #include <livebridge/young_laplace.h>
@@ -60,6 +62,19 @@ namespace
     EXPECT_LT(std::abs(out.final_volume - out.initial_volume),
               1e-10 * out.initial_volume);
     EXPECT_LE(out.max_energy_increase, 1e-12);
+    // V_bridge, the volume of {phi > 1/2}: at t = 0 the aggregate the user
+    // set (4/3 pi R0^3), at the end the volume inside the phi = 1/2 contour
+    // (two independent measurements); V_tissue is int phi
+    const auto &first = out.records.front(), &last = out.records.back();
+    ASSERT_TRUE(first.V_bridge_um3 && last.V_bridge_um3 && last.V_tissue_um3);
+    const double V0 = 4.0 / 3.0 * dealii::numbers::PI * R0 * R0 * R0;
+    EXPECT_NEAR(*first.V_bridge_um3 / V0, 1.0, 5e-3);
+    EXPECT_NEAR(*last.V_bridge_um3 / *m.enclosed_volume, 1.0, 5e-3);
+    EXPECT_EQ(*last.V_tissue_um3, out.final_volume);
+    EXPECT_NEAR(out.result.max_bridge_volume_defect,
+                std::abs(*last.V_bridge_um3 - *last.V_tissue_um3) /
+                  *last.V_tissue_um3,
+                0.5 * out.result.max_bridge_volume_defect);
   }
 } // namespace
 

@@ -172,6 +172,11 @@ namespace livebridge
       /** int phi (x 2 pi in axisymmetric mode). */
       double
       volume() const;
+      /** Volume of the tissue region phi > (c_alpha + c_beta)/2 (x 2 pi in
+       *  axisymmetric mode): phi sampled at the midpoints of 8^2 (2D) or
+       *  4^3 (3D) sub-cells of every cell. */
+      double
+      tissue_region_volume() const;
       /** Free energy F (x 2 pi in axisymmetric mode). */
       double
       energy() const;

@@ -41,6 +41,12 @@ namespace livebridge
       /** The rows written so far (the same on all ranks at the end). */
       std::vector<ObservableRecord>
       records() const;
+      /** |V_bridge - V_tissue| / V_tissue of the last record. */
+      double
+      last_volume_defect() const
+      {
+        return volume_defect;
+      }
       /** max |V + V_film - V_0 - grown| / V_0 over the records. */
       double
       max_mass_balance_error() const
@@ -73,6 +79,7 @@ namespace livebridge
       unsigned int                                counter = 0;
       double                                      V0;
       double                                      max_balance_error = 0;
+      double                                      volume_defect     = 0;
     };
 
     /**
