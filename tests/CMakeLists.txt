@@ -58,6 +58,13 @@ add_test(NAME pf.np2_equals_np1
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(pf.np2_equals_np1 PROPERTIES
   LABELS "phasefield;fast" PROCESSORS 2)
+add_test(NAME pf.np2_living_bridge
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/phase_field/np2_living_bridge.sh
+          ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:livebridge> ${CMAKE_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/output/np2_living_bridge
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(pf.np2_living_bridge PROPERTIES
+  LABELS "phasefield;fast" PROCESSORS 2 TIMEOUT 300)
 
 # Sources formatted as .clang-format says.
 find_program(CLANG_FORMAT_EXECUTABLE clang-format)

@@ -237,7 +237,16 @@ namespace livebridge
         p.SetLHS(&dst.trilinos_vector());
         p.SetRHS(const_cast<Epetra_MultiVector *>(
           static_cast<const Epetra_MultiVector *>(&src.trilinos_vector())));
-        if (solver->Solve() != 0)
+        const int status = solver->Solve();
+        // dst and src live only as long as this call (GMRES' work vectors,
+        // system_rhs until the next mesh change). Amesos_Klu's
+        // SymbolicFactorization on more than one rank reads
+        // GetRHS()->NumVectors() to size its serial vectors: a dangling RHS
+        // gives it a garbage count (gigabytes, or a throw on one rank only
+        // and ranks that no longer agree on the step).
+        p.SetLHS(nullptr);
+        p.SetRHS(nullptr);
+        if (status != 0)
           throw std::runtime_error("Amesos solve failed");
       }
     };
