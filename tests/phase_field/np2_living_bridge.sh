@@ -35,28 +35,7 @@ grep -q '"ranks": 2' "$work/np2/run_info.json" ||
 steps=$(sed -n 's/.*"steps": \([0-9]*\).*/\1/p' "$work/np2/summary.json")
 [ "${steps:-0}" -ge 10 ] ||
   { echo "FAIL: only ${steps:-0} steps (want >= 10: two remeshes)"; exit 1; }
-paste -d, "$work/np1/timeseries.csv" "$work/np2/timeseries.csv" | awk -F, '
-  NR == 1 {
-    n = NF / 2
-    split("t_h R1_um R_neck_um r_contact_top_um r_contact_bottom_um " \
-          "R_film_top_um V_bridge_um3 V_film_um3 energy n_cells", names, " ")
-    for (k in names) {
-      for (i = 1; i <= n; ++i) if ($i == names[k]) cols[k] = i
-      if (!(k in cols)) { print "FAIL: no column " names[k]; bad = 1 }
-    }
-    next
-  }
-  {
-    for (k in cols) {
-      i = cols[k]; a = $i; b = $(i + n)
-      if (a == "" && b == "") continue
-      d = a - b; if (d < 0) d = -d
-      s = (a < 0 ? -a : a); if (s < 1) s = 1
-      if (d > 1e-5 * s) { printf "FAIL row %d %s: %s vs %s\n", NR, names[k], a, b; bad = 1 }
-    }
-    rows++; t = $(cols[1])
-  }
-  END { if (bad || rows < 4 || t < 0.003 * (1 - 1e-9)) {
-          if (rows < 4 || t < 0.003 * (1 - 1e-9)) print "FAIL: the series ends early"
-          exit 1 }
-        printf "ok   %d rows agree between np=1 and np=2\n", rows }'
+paste -d, "$work/np1/timeseries.csv" "$work/np2/timeseries.csv" |
+  awk -F, -v tol=1e-5 -v min_rows=4 -v t_end=0.003 \
+    -v names="t_h R1_um R_neck_um r_contact_top_um r_contact_bottom_um R_film_top_um V_bridge_um3 V_film_um3 energy n_cells" \
+    -f "$(dirname "$0")/same_rows.awk"
