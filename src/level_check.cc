@@ -37,7 +37,7 @@ namespace livebridge
                geometry.coordinates,
                "a planar bridge (Dimension = 2); the reduced levels solve "
                "the axisymmetric bridge");
-        if (pf.free_energy != default_pf.free_energy)
+        if (pf.free_energy == "double well")
           fail("Phase field/Free energy",
                pf.free_energy,
                "a phase-field free energy without tissue tension or "

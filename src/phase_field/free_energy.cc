@@ -19,6 +19,12 @@ namespace livebridge
       return std::clamp((phi - c_alpha()) / (c_beta() - c_alpha()), 0.0, 1.0);
     }
 
+    double
+    FreeEnergy::tissue_profile(const double d) const
+    {
+      return 0.5 * (1 - std::tanh(d / interface_width()));
+    }
+
     QuarticDoubleWell::QuarticDoubleWell(const double A,
                                          const double kappa,
                                          const double c_alpha,
@@ -33,12 +39,59 @@ namespace livebridge
     {
     }
 
-    void
-    QuarticDoubleWell::set_wetting(const double sigma, const double cos_theta)
+    SineProfileWallEnergy::SineProfileWallEnergy(const double sigma,
+                                                 const double theta)
+        : sigma_cos_theta(sigma * std::cos(theta))
     {
-      wetting         = true;
-      this->sigma     = sigma;
-      this->cos_theta = cos_theta;
+      if (std::abs(std::cos(theta)) < 1e-14)
+        sigma_cos_theta = 0;
+      c = 1.0 / integral(1.0);
+    }
+
+    double
+    SineProfileWallEnergy::integral(const double x) const
+    {
+      // with u = t - 1/2, a^2 = 1/4 + eta^2: h = sqrt(a^2 - u^2) - eta^2 /
+      // sqrt(a^2 - u^2), integrated in closed form
+      const double a2 = 0.25 + eta * eta, a = std::sqrt(a2);
+      const auto   G = [&](const double u) {
+        return 0.5 * (u * std::sqrt(a2 - u * u) + a2 * std::asin(u / a)) -
+               eta * eta * std::asin(u / a);
+      };
+      return G(x - 0.5) - G(-0.5);
+    }
+
+    double
+    SineProfileWallEnergy::value(const double phi) const
+    {
+      const double x = std::clamp(phi, 0.0, 1.0);
+      // g(x) = 1 - g(1 - x): evaluate the shorter integral
+      const double g = x <= 0.5 ? c * integral(x) : 1 - c * integral(1 - x);
+      return -sigma_cos_theta * g;
+    }
+
+    double
+    SineProfileWallEnergy::derivative(const double phi) const
+    {
+      const double q = std::max(phi * (1 - phi), 0.0);
+      return -sigma_cos_theta * c * q / std::sqrt(q + eta * eta);
+    }
+
+    double
+    SineProfileWallEnergy::second(const double phi) const
+    {
+      const double q = phi * (1 - phi);
+      if (q <= 0)
+        return 0;
+      const double e2 = eta * eta;
+      return -sigma_cos_theta * c * (q + 2 * e2) / (2 * std::pow(q + e2, 1.5)) *
+             (1 - 2 * phi);
+    }
+
+    double
+    SineProfileWallEnergy::stabiliser() const
+    {
+      return std::abs(sigma_cos_theta) * c / eta;
     }
 
     double
@@ -82,37 +135,60 @@ namespace livebridge
       return -(4 * A * d * d * (phi - m));
     }
 
-    double
-    QuarticDoubleWell::wall(const double phi) const
+    namespace
     {
-      if (!wetting)
+      /** The cubic wetting energy of tension sigma and Young angle theta
+       *  between the wells c_alpha and c_beta. */
+      CubicWallEnergy
+      cubic_wetting(const double sigma,
+                    const double theta,
+                    const double c_alpha,
+                    const double c_beta)
+      {
+        CubicWallEnergy w;
+        w.active    = true;
+        w.sigma     = sigma;
+        w.cos_theta = std::cos(theta);
+        if (std::abs(w.cos_theta) < 1e-14)
+          w.cos_theta = 0;
+        w.ca = c_alpha;
+        w.cb = c_beta;
+        return w;
+      }
+    } // namespace
+
+    double
+    CubicWallEnergy::value(const double phi) const
+    {
+      if (!active)
         return 0;
       const double s = (phi - ca) / (cb - ca);
       return -sigma * cos_theta * s * s * (3 - 2 * s);
     }
 
     double
-    QuarticDoubleWell::wall_derivative(const double phi) const
+    CubicWallEnergy::derivative(const double phi) const
     {
-      if (!wetting)
+      if (!active)
         return 0;
-      const double s = (phi - m + d) / (2 * d);
-      return -(sigma * cos_theta) * 6 * s * (1 - s) / (2 * d);
+      const double s = (phi - ca) / (cb - ca);
+      return -(sigma * cos_theta) * 6 * s * (1 - s) / (cb - ca);
     }
 
     double
-    QuarticDoubleWell::wall_second(const double phi) const
+    CubicWallEnergy::second(const double phi) const
     {
-      if (!wetting)
+      if (!active)
         return 0;
-      const double s = (phi - m + d) / (2 * d);
-      return -(sigma * cos_theta) * 6 * (1 - 2 * s) / (4 * d * d);
+      const double s = (phi - ca) / (cb - ca);
+      return -(sigma * cos_theta) * 6 * (1 - 2 * s) / ((cb - ca) * (cb - ca));
     }
 
     double
-    QuarticDoubleWell::wall_stabiliser() const
+    CubicWallEnergy::stabiliser() const
     {
-      return wetting ? 3.0 * std::abs(sigma * cos_theta) / (d * d) : 0.0;
+      const double d = 0.5 * (cb - ca);
+      return active ? 3.0 * std::abs(sigma * cos_theta) / (d * d) : 0.0;
     }
 
     TissueDoubleWell::TissueDoubleWell(const double sigma,
@@ -122,10 +198,7 @@ namespace livebridge
     {
       // the profile width of A = 6 sigma/eps, kappa = 3 sigma eps is eps
       this->epsilon = epsilon;
-      double c      = std::cos(theta);
-      if (std::abs(c) < 1e-14)
-        c = 0;
-      set_wetting(sigma, c);
+      wetting       = cubic_wetting(sigma, theta, 0, 1);
     }
 
     GenericDoubleWell::GenericDoubleWell(const double A,
@@ -136,10 +209,72 @@ namespace livebridge
     {
     }
 
+    ObstacleTissueEnergy::ObstacleTissueEnergy(const double sigma,
+                                               const double epsilon,
+                                               const double theta,
+                                               const double delta)
+        : epsilon(epsilon)
+        , delta(delta)
+        , W(4 * sigma / (M_PI * epsilon))
+        , kappa(8 * sigma * epsilon / M_PI)
+        , P(W / delta)
+        , wetting(sigma, theta)
+    {
+    }
+
+    double
+    ObstacleTissueEnergy::tissue_profile(const double d) const
+    {
+      const double x = std::clamp(d / epsilon, -0.5 * M_PI, 0.5 * M_PI);
+      return 0.5 * (1 - std::sin(x));
+    }
+
+    // f' = W (1 - 2 phi) - max(0, W - P phi) + max(0, W - P (1 - phi)):
+    // the shifted Moreau-Yosida penalty of the constraint 0 <= phi <= 1
+
+    double
+    ObstacleTissueEnergy::bulk(const double phi) const
+    {
+      const double x = std::min(phi, 1 - phi); // f is symmetric about 1/2
+      if (x < delta)
+        return 0.5 * (P - 2 * W) * x * x;
+      return W * x * (1 - x) - 0.5 * W * delta;
+    }
+
+    double
+    ObstacleTissueEnergy::bulk_derivative(const double phi) const
+    {
+      return convex_derivative(phi) + concave_derivative(phi);
+    }
+
+    double
+    ObstacleTissueEnergy::bulk_second(const double phi) const
+    {
+      return convex_second(phi) - 2 * W;
+    }
+
+    double
+    ObstacleTissueEnergy::convex_derivative(const double phi) const
+    {
+      return -std::max(0.0, W - P * phi) + std::max(0.0, W - P * (1 - phi));
+    }
+
+    double
+    ObstacleTissueEnergy::convex_second(const double phi) const
+    {
+      return (phi < delta || phi > 1 - delta) ? P : 0.0;
+    }
+
+    double
+    ObstacleTissueEnergy::concave_derivative(const double phi) const
+    {
+      return W * (1 - 2 * phi);
+    }
+
     std::vector<std::string>
     free_energy_names()
     {
-      return {"tissue", "double well"};
+      return {"tissue", "tissue obstacle", "double well"};
     }
 
     std::shared_ptr<const FreeEnergy>
@@ -151,6 +286,12 @@ namespace livebridge
           parameters.mechanics.surface_tension,
           pf.interface_width,
           parameters.mechanics.contact_angle());
+      if (pf.free_energy == "tissue obstacle")
+        return std::make_shared<ObstacleTissueEnergy>(
+          parameters.mechanics.surface_tension,
+          pf.interface_width,
+          parameters.mechanics.contact_angle(),
+          pf.obstacle_regularisation);
       if (!(pf.c_beta > pf.c_alpha))
         throw_input_error(parameters.source(),
                           "Phase field/c_beta",

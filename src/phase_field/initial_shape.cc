@@ -19,9 +19,7 @@ namespace livebridge
     template <int dim>
     InitialShape<dim>::InitialShape(const FreeEnergy &energy,
                                     const ShapeFrame &frame)
-        : c_alpha(energy.c_alpha())
-        , c_beta(energy.c_beta())
-        , epsilon(energy.interface_width())
+        : energy(energy)
         , frame(frame)
     {
     }
@@ -30,7 +28,7 @@ namespace livebridge
     double
     InitialShape<dim>::profile(const double d) const
     {
-      return c_alpha + (c_beta - c_alpha) * 0.5 * (1 - std::tanh(d / epsilon));
+      return energy.c_alpha() + energy.phase_scale() * energy.tissue_profile(d);
     }
 
     template <int dim>

@@ -36,7 +36,12 @@ namespace livebridge
         "phi), "
         "with sigma = Mechanics/Surface tension, theta = Mechanics/Contact "
         "angle, eps = 'Interface width' (1-D profile (1+tanh(x/eps))/2 of "
-        "tension sigma). 'double well': f = A (phi-c_alpha)^2 (c_beta-phi)^2, "
+        "tension sigma). 'tissue obstacle': the same tension, width and "
+        "wetting with the double-obstacle potential (4 sigma/(pi eps)) phi "
+        "(1-phi), 0 <= phi <= 1, regularised by 'Obstacle regularisation' "
+        "(profile (1+sin(x/eps))/2): a curved interface leaves almost no "
+        "tissue in the medium (docs/numerics.md). 'double well': f = A "
+        "(phi-c_alpha)^2 (c_beta-phi)^2, "
         "gradient coefficient kappa, no wetting energy (community benchmarks; "
         "phase-field level only, an input error at ode and quasistatic; with "
         "it Mechanics/Contact angle and Surface tension must keep their "
@@ -49,6 +54,16 @@ namespace livebridge
                         "eps -> 0; the mesh puts 'Mesh/Cells per interface' "
                         "cells across 2 eps. Range 0.01-1e3.",
                         Patterns::Double(1e-2, 1e3));
+      prm.add_parameter(
+        "Obstacle regularisation",
+        obstacle_regularisation,
+        "[1] delta of the 'tissue obstacle' free energy: the constraint 0 <= "
+        "phi <= 1 is replaced by wells of curvature (1/delta - 2) 4 "
+        "sigma/(pi eps), so the bulk phases move by about delta pi eps "
+        "kappa_c/4 under a surface of total curvature kappa_c (the double "
+        "obstacle as delta -> 0; smaller delta, stiffer Newton systems). "
+        "Range 1e-8-0.1.",
+        Patterns::Double(1e-8, 0.1));
       prm.add_parameter(
         "Mobility",
         mobility,
@@ -254,10 +269,13 @@ namespace livebridge
         refinement_threshold,
         "[-] A cell belongs to the interface band (refined to Max level) when "
         "max over its nodes of phi(1-phi) (scaled to the wells) exceeds this; "
-        "other cells are coarsened to Min level. 1e-2 is a band of about "
-        "+-2.3 eps; it must stay above the O(eps/R) shift of the bulk phases "
-        "(about eps/(12 R)), or the whole bulk is refined. Range 1e-12-0.25.",
-        Patterns::Double(1e-12, 0.25));
+        "other cells are coarsened to Min level. 0: the free energy's own "
+        "band, 1e-2 (about +-2.3 eps) for 'tissue' and 'double well', 1e-3 "
+        "for 'tissue obstacle' (its profile ends at +-pi eps/2; a coarse cell "
+        "at the foot pins the contact line). It must stay above the shift of "
+        "the bulk phases (eps/(12 R) for the quartic well), or the whole bulk "
+        "is refined. Range 0 or 1e-12-0.25.",
+        Patterns::Double(0, 0.25));
       prm.leave_subsection();
 
       prm.enter_subsection("Initial condition");

@@ -37,9 +37,11 @@ namespace livebridge
       s.coarse_cells_across_gap = pf.coarse_cells_across_gap;
       s.min_level               = pf.min_level;
       s.max_level               = pf.max_level;
-      s.refinement_threshold    = pf.refinement_threshold;
       s.energy                  = create_free_energy(parameters);
-      const bool   tissue       = pf.free_energy == "tissue";
+      s.refinement_threshold    = pf.refinement_threshold > 0
+                                    ? pf.refinement_threshold
+                                    : s.energy->band_threshold();
+      const bool   tissue       = pf.free_energy != "double well";
       const double permeability =
         parameters.flow.effective_permeability(parameters.mechanics);
       // combinations of parameters this level cannot honour
@@ -155,6 +157,9 @@ namespace livebridge
             {
               last_dt = stepper.advance(t, std::min(next_output, t_end) - t);
               t += last_dt;
+              // rupture at step resolution (the outputs repeat the check)
+              if (rupture.watching() && t < next_output * (1 - 1e-12))
+                rupture.check(ch.shape_measures(), t, bridge.gap());
               if (pf.steady_state_change > 0 &&
                   stepper.last_change() < pf.steady_state_change &&
                   stepper.at_maximum_step())

@@ -106,12 +106,28 @@ namespace livebridge
                            const double         t,
                            const double         gap)
     {
-      if (!bridge_shape || has_ruptured || (m.R_neck && *m.R_neck >= threshold))
+      if (!watching())
         return;
+      if (m.R_neck && *m.R_neck >= threshold)
+        {
+          has_previous  = true;
+          t_previous    = t;
+          neck_previous = *m.R_neck;
+          gap_previous  = gap;
+          return;
+        }
       has_ruptured = true;
-      t_rupture    = t;
+      // the crossing R_neck = threshold between the previous check and this
+      // one (a vanished neck counts as R_neck = 0)
+      const double neck = m.R_neck ? *m.R_neck : 0.0;
+      double       w    = 1;
+      if (has_previous && neck_previous > neck)
+        w = (neck_previous - threshold) / (neck_previous - neck);
+      t_rupture = has_previous ? t_previous + w * (t - t_previous) : t;
       if (moving_plates)
-        gap_ratio = gap / initial_gap;
+        gap_ratio =
+          (has_previous ? gap_previous + w * (gap - gap_previous) : gap) /
+          initial_gap;
     }
 
     void

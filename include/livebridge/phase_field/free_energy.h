@@ -44,6 +44,20 @@ namespace livebridge
       virtual double
       interface_width() const = 0;
 
+      /** The tissue fraction s of the 1-D equilibrium profile at the signed
+       *  distance d from the surface (d > 0 in the medium): (1 -
+       *  tanh(d/eps))/2 unless a free energy has another profile. */
+      virtual double
+      tissue_profile(double d) const;
+
+      /** The default Mesh/Refinement threshold: cells with max s (1 - s) above
+       *  it hold the interface and are refined. */
+      virtual double
+      band_threshold() const
+      {
+        return 1e-2;
+      }
+
       /** f, f' and f'' of the bulk density. */
       virtual double
       bulk(double phi) const = 0;
@@ -101,13 +115,71 @@ namespace livebridge
     };
 
     /**
+     * The plate (wetting) energy f_w = -sigma cos(theta) s^2 (3 - 2 s),
+     * s = (phi - c_alpha)/(c_beta - c_alpha): the plates' tension difference
+     * is -sigma cos(theta) between tissue and medium (Young's law), and
+     * f_w' = 0 in both bulk phases, so the wetting acts only at the contact
+     * line. stabiliser() = 3 sigma |cos theta| / d^2 (d the half distance of
+     * the wells) makes f_w + S (phi - m)^2/2 convex for s in [-1/2, 3/2].
+     */
+    struct CubicWallEnergy
+    {
+      bool   active    = false;
+      double sigma     = 0;
+      double cos_theta = 0;
+      double ca = 0, cb = 1;
+
+      double
+      value(double phi) const;
+      double
+      derivative(double phi) const;
+      double
+      second(double phi) const;
+      double
+      stabiliser() const;
+    };
+
+    /**
+     * The plate energy that matches the obstacle profile (1 + sin(x/eps))/2:
+     * f_w = -sigma cos(theta) g(phi), g(0) = 0, g(1) = 1, g' = c h(phi (1 -
+     * phi)) with h(q) = q / sqrt(q + eta^2) ~ sqrt(q). Along that profile
+     * kappa |grad phi| = (8 sigma/pi) sqrt(phi (1 - phi)), so the natural
+     * condition kappa d phi/dn = -f_w' sets the angle to theta across the
+     * whole interface, not only at phi = 1/2 (the cubic energy does this for
+     * the tanh profile of the quartic well and distorts the sine profile
+     * near the plate). eta = 0.05 keeps f_w'' bounded (|f_w''| <= sigma
+     * |cos theta| c/eta, the stabiliser) and changes g' only where phi (1 -
+     * phi) < eta^2; c normalises g(1) = 1.
+     */
+    struct SineProfileWallEnergy
+    {
+      SineProfileWallEnergy(double sigma, double theta_radians);
+
+      double
+      value(double phi) const;
+      double
+      derivative(double phi) const;
+      double
+      second(double phi) const;
+      double
+      stabiliser() const;
+
+    private:
+      double sigma_cos_theta;
+      double eta = 0.05;
+      double c   = 1;
+      /** int_0^x h(t (1 - t)) dt for x in [0, 1]. */
+      double
+      integral(double x) const;
+    };
+
+    /**
      * The quartic double well f = A (phi - c_alpha)^2 (c_beta - phi)^2,
-     * gradient coefficient kappa, and optionally the wetting energy
-     * f_w = -sigma cos(theta) s^2 (3 - 2 s), s = (phi - c_alpha)/(c_beta -
-     * c_alpha), with the stabiliser S = 3 sigma |cos theta| / d^2 (d the
-     * half distance of the wells), which makes f_w + S (phi-m)^2/2 convex
-     * for s in [-1/2, 3/2]. Split: A psi^4 convex, -2 A d^2 psi^2 concave
-     * (psi = phi - m).
+     * gradient coefficient kappa, and optionally the cubic wetting energy.
+     * Split: A psi^4 convex, -2 A d^2 psi^2 concave (psi = phi - m). Its
+     * wells have the finite curvature f'' = 8 A d^2, so a chemical
+     * potential mu shifts the bulk phases by mu / f'' (the trace of tissue
+     * that a curved interface leaves in the medium, docs/numerics.md).
      */
     class QuarticDoubleWell : public FreeEnergy
     {
@@ -147,32 +219,39 @@ namespace livebridge
       bool
       has_wall_energy() const override
       {
-        return wetting;
+        return wetting.active;
       }
       double
-      wall(double phi) const override;
+      wall(double phi) const override
+      {
+        return wetting.value(phi);
+      }
       double
-      wall_derivative(double phi) const override;
+      wall_derivative(double phi) const override
+      {
+        return wetting.derivative(phi);
+      }
       double
-      wall_second(double phi) const override;
+      wall_second(double phi) const override
+      {
+        return wetting.second(phi);
+      }
       double
-      wall_stabiliser() const override;
+      wall_stabiliser() const override
+      {
+        return wetting.stabiliser();
+      }
 
     protected:
       /** Well height A, gradient coefficient kappa, wells; no wetting. */
       QuarticDoubleWell(double A, double kappa, double c_alpha, double c_beta);
-      /** Switch on the wetting energy of tension sigma and angle theta. */
-      void
-      set_wetting(double sigma, double cos_theta);
 
       double A, kappa, ca, cb;
       /** Midpoint m and half distance d of the wells. */
       double m, d;
       /** Profile width sqrt(kappa / (2 A)) / d. */
-      double epsilon;
-      bool   wetting   = false;
-      double sigma     = 0;
-      double cos_theta = 0;
+      double          epsilon;
+      CubicWallEnergy wetting;
     };
 
     /**
@@ -205,6 +284,114 @@ namespace livebridge
       {
         return "double well";
       }
+    };
+
+    /**
+     * The tissue energy with a double-obstacle potential, regularised in
+     * the Moreau-Yosida way: f = W phi (1 - phi) on [delta, 1 - delta]
+     * (W = 4 sigma/(pi eps), kappa = 8 sigma eps/pi), continued by stiff
+     * wells of curvature P - 2W, P = W/delta, at 0 and 1 (f is C^1 and
+     * piecewise quadratic, f' piecewise linear: Newton is semi-smooth).
+     * As delta -> 0 this is the double obstacle, whose bulk phases are
+     * exactly 0 and 1: a chemical potential mu moves them only by
+     * mu/(P - 2W), about delta pi eps kappa_c/4 for a surface of total
+     * curvature kappa_c, against eps kappa_c/12 for the quartic well, so the
+     * medium keeps (almost) no tissue. The 1-D profile is (1 +
+     * sin(x/eps))/2 for |x| < pi eps/2, constant beyond: the same slope at
+     * phi = 1/2 as the tanh profile of width eps, tension sigma (to O(delta)).
+     * Split: the stiff wells convex, W phi (1 - phi) concave. The wetting
+     * energy is SineProfileWallEnergy (the same plate tensions, Young angle
+     * theta).
+     */
+    class ObstacleTissueEnergy : public FreeEnergy
+    {
+    public:
+      ObstacleTissueEnergy(double sigma,
+                           double epsilon,
+                           double theta_radians,
+                           double delta);
+      std::string
+      name() const override
+      {
+        return "tissue obstacle";
+      }
+      double
+      c_alpha() const override
+      {
+        return 0;
+      }
+      double
+      c_beta() const override
+      {
+        return 1;
+      }
+      double
+      gradient_coefficient() const override
+      {
+        return kappa;
+      }
+      double
+      interface_width() const override
+      {
+        return epsilon;
+      }
+      double
+      bulk(double phi) const override;
+      double
+      bulk_derivative(double phi) const override;
+      double
+      bulk_second(double phi) const override;
+      double
+      convex_derivative(double phi) const override;
+      double
+      convex_second(double phi) const override;
+      double
+      concave_derivative(double phi) const override;
+      bool
+      has_wall_energy() const override
+      {
+        return true;
+      }
+      double
+      wall(double phi) const override
+      {
+        return wetting.value(phi);
+      }
+      double
+      wall_derivative(double phi) const override
+      {
+        return wetting.derivative(phi);
+      }
+      double
+      wall_second(double phi) const override
+      {
+        return wetting.second(phi);
+      }
+      double
+      wall_stabiliser() const override
+      {
+        return wetting.stabiliser();
+      }
+      /** 1e-3: the band reaches the foot of the profile at +-pi eps/2. */
+      double
+      band_threshold() const override
+      {
+        return 1e-3;
+      }
+      /** (1 - sin(d/eps))/2 for |d| < pi eps/2, 0 or 1 beyond. */
+      double
+      tissue_profile(double d) const override;
+      /** The regularisation delta (dimensionless, 0 < delta < 1/4). */
+      double
+      regularisation() const
+      {
+        return delta;
+      }
+
+    private:
+      double                epsilon, delta;
+      double                W, kappa, P;
+      SineProfileWallEnergy wetting;
     };
 
     /**

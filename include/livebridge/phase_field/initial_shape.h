@@ -28,7 +28,8 @@ namespace livebridge
     /**
      * An initial phase field. Shapes given by a signed distance d (> 0
      * outside the tissue) take the equilibrium profile of the free energy
-     * across it, c_alpha + (c_beta - c_alpha) (1 - tanh(d/eps))/2.
+     * across it, c_alpha + (c_beta - c_alpha) s(d), s =
+     * FreeEnergy::tissue_profile.
      * A new shape is one class derived from this one plus a line in
      * initial_shape.cc's registry (its name then becomes a value of
      * Initial condition/Shape).
@@ -47,8 +48,8 @@ namespace livebridge
       static double
       radial(const dealii::Point<dim> &x);
 
-      double     c_alpha, c_beta, epsilon;
-      ShapeFrame frame;
+      const FreeEnergy &energy;
+      ShapeFrame        frame;
     };
 
     /** The names of the initial shapes, for Initial condition/Shape. */

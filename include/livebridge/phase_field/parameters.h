@@ -21,11 +21,14 @@ namespace livebridge
     struct PhaseFieldParameters
     {
       // --- Phase field ---
-      /** "tissue" (A, kappa from sigma, epsilon) or "double well" (A, kappa).
+      /** "tissue" (quartic well, A, kappa from sigma, epsilon), "tissue
+       *  obstacle" (regularised double obstacle) or "double well" (A, kappa).
        */
       std::string free_energy = "tissue";
-      /** Interface width epsilon [µm] (tissue free energy). */
+      /** Interface width epsilon [µm] (tissue free energies). */
       double interface_width = 4.0;
+      /** Moreau-Yosida regularisation delta of the obstacle potential. */
+      double obstacle_regularisation = 1e-3;
       /** Constant mobility M [µm^3/(h mN/m)] (tissue) or [model units]. */
       double mobility = 10.0;
       /** Add K s^2 to the mobility (tissue's Darcy flow, K from Flow). */
@@ -62,7 +65,7 @@ namespace livebridge
       /** Steps between mesh adaptations; 0: never adapt. */
       unsigned int refinement_interval = 5;
       /** phi(1-phi) above which a cell is in the interface band. */
-      double refinement_threshold = 1.0e-2;
+      double refinement_threshold = 0;
 
       // --- Time stepping ---
       /** implicit | convex splitting | bdf2 */

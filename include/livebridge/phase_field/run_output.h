@@ -84,9 +84,12 @@ namespace livebridge
 
     /**
      * Rupture of a bridge-shaped run: the tissue no longer joins the plates
-     * once the neck R_neck is below @p neck_threshold (or gone). Records the
-     * time and, for plates pulled apart, the gap at tearing over the initial
-     * gap.
+     * once the neck R_neck is below @p neck_threshold (or gone). The run
+     * checks every accepted step; the time of rupture (and, for plates pulled
+     * apart, the gap at tearing over the initial gap) is interpolated
+     * linearly in R_neck between the last step above the threshold and the
+     * first below it, so it is located at step resolution, not at the
+     * output interval.
      */
     class RuptureDetector
     {
@@ -99,6 +102,12 @@ namespace livebridge
       /** Check the shape at time @p t with plate gap @p gap. */
       void
       check(const ShapeMeasures &m, double t, double gap);
+      /** Does a check still matter (a bridge that has not ruptured)? */
+      bool
+      watching() const
+      {
+        return bridge_shape && !has_ruptured;
+      }
 
       bool
       ruptured() const
@@ -120,6 +129,9 @@ namespace livebridge
       bool   bridge_shape, moving_plates, has_ruptured = false;
       double threshold, initial_gap;
       double t_rupture, gap_ratio;
+      /** The last check above the threshold: time, neck, gap. */
+      bool   has_previous = false;
+      double t_previous = 0, neck_previous = 0, gap_previous = 0;
     };
 
     /** What solver_statistics.json reports besides the step statistics. */
