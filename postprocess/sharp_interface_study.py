@@ -4,8 +4,8 @@ sharp-interface limit at the volume the user set.
 
 Bridges: prm/verification/static_bridge.prm at (R0, C, theta); reference the
 quasi-static level's Young-Laplace bridge of V0 = 4/3 pi R0^3 (its t = 0
-row). Caps: prm/verification/sessile_drop.prm at theta; reference the
-spherical cap of the volume of a sphere of Cap radius. The cap's angle is
+row). Caps: prm/verification/sessile_drop.prm at theta, domain radius 150 µm;
+reference the spherical cap of the volume of a sphere of Cap radius. The cap's angle is
 the one of the spherical cap with the volume of {phi > 1/2} and its contact
 radius. Every extra --set applies to the phase-field runs only (the free
 energy, degree, resolution under study).
@@ -30,6 +30,8 @@ BRIDGES = [(50, 0.3, 90), (75, 0.2, 120), (75, 0.4, 60), (100, 0.3, 30),
            (100, 0.3, 150), (150, 0.2, 45), (150, 0.4, 135), (200, 0.3, 75)]
 CAP_ANGLES = [20, 40, 60, 80, 100, 120, 140, 160]
 CAP_RADIUS_UM = 40.0
+#: wide enough for the 20-degree cap (contact radius 98.5 µm)
+CAP_DOMAIN_RADIUS_UM = 150.0
 
 
 def cap_volume(r_c, theta):
@@ -97,7 +99,8 @@ def run_cap(theta, sets, out, radius=CAP_RADIUS_UM):
     try:
         lio.run_livebridge(prm, pf_dir,
                            ["Mechanics/Contact angle=%g" % theta,
-                            "Initial condition/Cap radius=%g" % radius] +
+                            "Initial condition/Cap radius=%g" % radius,
+                            "Geometry/Domain radius=%g" % CAP_DOMAIN_RADIUS_UM] +
                            list(sets), log=pf_dir + ".log")
     except lio.LivebridgeError as e:
         return dict(theta=theta, radius=radius, status="failed: %s" % e)

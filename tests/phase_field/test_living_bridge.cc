@@ -181,17 +181,20 @@ TEST(LivingBridge, SmallBridgeRupturesAndTheRunGoesOn)
   // Stop at rupture = false: the run reached its end time, and the films,
   // unrooted once the feet have left the plates, kept spreading at v_s
   EXPECT_NEAR(out.final_time, 12.0, 1e-9);
+  // t_rupture is located between steps: the first output after it
   const livebridge::ObservableRecord *at_rupture = nullptr;
   for (const auto &r : out.records)
-    if (std::abs(r.t_h - out.result.t_rupture) < 1e-9)
+    if (!at_rupture && r.t_h >= out.result.t_rupture)
       at_rupture = &r;
   const auto &last = out.records.back();
   ASSERT_TRUE(at_rupture && at_rupture->R_film_bottom_um &&
               last.R_film_bottom_um && last.R_film_top_um);
+  EXPECT_LT(at_rupture->t_h - out.result.t_rupture,
+            out.records[1].t_h - out.records[0].t_h + 1e-9);
   const double advance = *last.R_film_bottom_um - *at_rupture->R_film_bottom_um;
-  const double expected = v_s * (last.t_h - out.result.t_rupture);
+  const double expected = v_s * (last.t_h - at_rupture->t_h);
   std::cout << "film front after rupture: +" << advance << " um in "
-            << last.t_h - out.result.t_rupture << " h" << std::endl;
+            << last.t_h - at_rupture->t_h << " h" << std::endl;
   EXPECT_NEAR(advance, expected, 0.05 * expected);
   EXPECT_NEAR(*last.R_film_top_um, *last.R_film_bottom_um, 1.0);
   EXPECT_LT(out.result.max_mass_balance_error, 1e-6);

@@ -1,9 +1,11 @@
 // Static capillary bridges: the phase-field equilibrium from a compressed
-// sphere matches the axisymmetric Young-Laplace bridge of the same
-// (sharp-interface) volume, gap and contact angle: R1 and r_contact within
-// 2 %, R2 of the right sign; volume conserved to 1e-10 and energy monotone;
-// V_bridge (the region phi > 1/2) is the aggregate's volume at the start and
-// the contour's volume at the end.
+// sphere of radius R0 matches the axisymmetric Young-Laplace bridge of the
+// volume the user set, V0 = 4/3 pi R0^3, at the same gap and contact angle:
+// R1 and r_contact within 0.5 %, R2 of the right sign; the tissue region
+// {phi > 1/2} keeps the tissue (max_bridge_volume_defect below 1 %, 0.3 % at
+// R0 = 100 µm); int
+// phi conserved to 1e-10 and the energy monotone; V_bridge is V0 at the start
+// and the contour's volume at the end.
 #include <deal.II/base/numbers.h>
 
 #include <livebridge/young_laplace.h>
@@ -37,7 +39,8 @@ namespace
     const livebridge::YoungLaplaceBridge yl(b,
                                             theta_deg * dealii::numbers::PI /
                                               180);
-    const auto shape = yl.solve_for_volume(*m.enclosed_volume);
+    const double V0    = 4.0 / 3.0 * dealii::numbers::PI * R0 * R0 * R0;
+    const auto   shape = yl.solve_for_volume(V0);
     std::cout << "R0 " << R0 << " C " << C << " theta " << theta_deg
               << ": phase field R1 " << *m.R1 << " r_c " << *m.r_contact_top
               << "/" << *m.r_contact_bottom << " R2 " << (m.R2 ? *m.R2 : 0.0)
@@ -46,9 +49,12 @@ namespace
               << " int phi " << out.final_volume << " | steps "
               << out.result.steps << " wall " << out.wall_seconds << " s"
               << std::endl;
-    EXPECT_NEAR(*m.R1 / shape.R1, 1.0, 0.02);
-    EXPECT_NEAR(*m.r_contact_top / shape.contact_radius, 1.0, 0.02);
-    EXPECT_NEAR(*m.r_contact_bottom / shape.contact_radius, 1.0, 0.02);
+    EXPECT_NEAR(*m.R1 / shape.R1, 1.0, 5e-3);
+    EXPECT_NEAR(*m.r_contact_top / shape.contact_radius, 1.0, 5e-3);
+    EXPECT_NEAR(*m.r_contact_bottom / shape.contact_radius, 1.0, 5e-3);
+    // the region {phi > 1/2} holds the tissue: below 1 % in every scene,
+    // below 0.3 % at the shipped static scene (R0 = 100 µm)
+    EXPECT_LT(out.result.max_bridge_volume_defect, R0 >= 100 ? 3e-3 : 1e-2);
     if (theta_deg < 85)
       {
         ASSERT_TRUE(m.R2);
@@ -67,14 +73,13 @@ namespace
     // (two independent measurements); V_tissue is int phi
     const auto &first = out.records.front(), &last = out.records.back();
     ASSERT_TRUE(first.V_bridge_um3 && last.V_bridge_um3 && last.V_tissue_um3);
-    const double V0 = 4.0 / 3.0 * dealii::numbers::PI * R0 * R0 * R0;
     EXPECT_NEAR(*first.V_bridge_um3 / V0, 1.0, 5e-3);
     EXPECT_NEAR(*last.V_bridge_um3 / *m.enclosed_volume, 1.0, 5e-3);
     EXPECT_EQ(*last.V_tissue_um3, out.final_volume);
-    EXPECT_NEAR(out.result.max_bridge_volume_defect,
-                std::abs(*last.V_bridge_um3 - *last.V_tissue_um3) /
-                  *last.V_tissue_um3,
-                0.5 * out.result.max_bridge_volume_defect);
+    // the summary's defect is the maximum over the outputs, the last included
+    EXPECT_GE(out.result.max_bridge_volume_defect * (1 + 1e-12),
+              std::abs(*last.V_bridge_um3 - *last.V_tissue_um3) /
+                *last.V_tissue_um3);
   }
 } // namespace
 
@@ -82,15 +87,15 @@ TEST(PhaseFieldBridge, Theta90)
 {
   check_bridge(100, 0.3, 90);
 }
-TEST(PhaseFieldBridge, Theta60)
+TEST(PhaseFieldBridge, Theta120Compressed)
 {
-  check_bridge(100, 0.3, 60);
+  check_bridge(75, 0.2, 120);
 }
-TEST(PhaseFieldBridge, Theta120)
+TEST(PhaseFieldBridge, Theta60Squeezed)
 {
-  check_bridge(100, 0.3, 120);
+  check_bridge(75, 0.4, 60);
 }
-TEST(PhaseFieldBridge, Theta75Compressed)
+TEST(PhaseFieldBridge, Theta150)
 {
-  check_bridge(80, 0.4, 75);
+  check_bridge(100, 0.3, 150);
 }

@@ -53,6 +53,9 @@ namespace
             "Geometry/Coordinates=" + coordinates,
             "Mechanics/Contact angle=60",
             "Phase field/Linear solver=amg",
+            // the iteration counts are those of the quartic well; the
+            // obstacle is checked against the direct solver below
+            "Phase field/Free energy=tissue",
             "Phase field/Interface width=" + std::to_string(epsilon),
             "Phase field/Degree=" + std::to_string(degree)});
     auto s      = livebridge::phase_field::make_settings(p);
