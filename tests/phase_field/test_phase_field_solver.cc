@@ -81,8 +81,12 @@ TEST(PhaseFieldSolver, AmgReachesTheDirectSolversEquilibrium)
 {
   for (const char *theta : {"60", "120"})
     {
+      // the quartic well at Q1: with the obstacle at Q2 (the scene's
+      // default) AMG reaches the same equilibrium too, in 30 times the time
       std::vector<std::string> sets = {"Mechanics/Contact angle=" +
                                          std::string(theta),
+                                       "Phase field/Free energy=tissue",
+                                       "Phase field/Degree=1",
                                        "Output/Interval=1e5"};
       const auto               direct =
         pf_test::run_scene("static_bridge.prm", sets, "solver_direct");
