@@ -10,6 +10,21 @@ namespace livebridge
 
   namespace phase_field
   {
+    /** A plate energy f_w(phi) with its derivatives and the stabiliser S
+     *  that makes f_w + S (phi - m)^2 / 2 convex (convex splitting). */
+    struct WallEnergy
+    {
+      virtual ~WallEnergy() = default;
+      virtual double
+      value(double phi) const = 0;
+      virtual double
+      derivative(double phi) const = 0;
+      virtual double
+      second(double phi) const = 0;
+      virtual double
+      stabiliser() const = 0;
+    };
+
     /**
      * A free energy of the Cahn-Hilliard core,
      *   F = int f(phi) + kappa/2 |grad phi|^2 dx + int_plates f_w(phi) ds,
@@ -74,33 +89,39 @@ namespace livebridge
       virtual double
       concave_derivative(double phi) const = 0;
 
+      /** The plate (wetting) energy f_w, or nullptr for none. */
+      virtual const WallEnergy *
+      plate_energy() const
+      {
+        return nullptr;
+      }
       /** Is there a plate (wetting) energy f_w? */
-      virtual bool
+      bool
       has_wall_energy() const
       {
-        return false;
+        return plate_energy() != nullptr;
       }
-      /** f_w, f_w', f_w'' on the plates. */
-      virtual double
-      wall(double) const
+      /** f_w, f_w', f_w'' on the plates (0 without a plate energy). */
+      double
+      wall(const double phi) const
       {
-        return 0;
+        return has_wall_energy() ? plate_energy()->value(phi) : 0.0;
       }
-      virtual double
-      wall_derivative(double) const
+      double
+      wall_derivative(const double phi) const
       {
-        return 0;
+        return has_wall_energy() ? plate_energy()->derivative(phi) : 0.0;
       }
-      virtual double
-      wall_second(double) const
+      double
+      wall_second(const double phi) const
       {
-        return 0;
+        return has_wall_energy() ? plate_energy()->second(phi) : 0.0;
       }
       /** S that makes f_w + S (phi - m)^2 / 2 convex (convex splitting). */
-      virtual double
+      double
       wall_stabiliser() const
       {
-        return 0;
+        return has_wall_energy() ? plate_energy()->stabiliser() : 0.0;
       }
 
       /** c_beta - c_alpha: the scale of phi in tolerances. */
@@ -122,7 +143,7 @@ namespace livebridge
      * line. stabiliser() = 3 sigma |cos theta| / d^2 (d the half distance of
      * the wells) makes f_w + S (phi - m)^2/2 convex for s in [-1/2, 3/2].
      */
-    struct CubicWallEnergy
+    struct CubicWallEnergy : public WallEnergy
     {
       bool   active    = false;
       double sigma     = 0;
@@ -130,13 +151,13 @@ namespace livebridge
       double ca = 0, cb = 1;
 
       double
-      value(double phi) const;
+      value(double phi) const override;
       double
-      derivative(double phi) const;
+      derivative(double phi) const override;
       double
-      second(double phi) const;
+      second(double phi) const override;
       double
-      stabiliser() const;
+      stabiliser() const override;
     };
 
     /**
@@ -151,18 +172,18 @@ namespace livebridge
      * |cos theta| c/eta, the stabiliser) and changes g' only where phi (1 -
      * phi) < eta^2; c normalises g(1) = 1.
      */
-    struct SineProfileWallEnergy
+    struct SineProfileWallEnergy : public WallEnergy
     {
       SineProfileWallEnergy(double sigma, double theta_radians);
 
       double
-      value(double phi) const;
+      value(double phi) const override;
       double
-      derivative(double phi) const;
+      derivative(double phi) const override;
       double
-      second(double phi) const;
+      second(double phi) const override;
       double
-      stabiliser() const;
+      stabiliser() const override;
 
     private:
       double sigma_cos_theta;
@@ -216,30 +237,10 @@ namespace livebridge
       convex_second(double phi) const override;
       double
       concave_derivative(double phi) const override;
-      bool
-      has_wall_energy() const override
+      const WallEnergy *
+      plate_energy() const override
       {
-        return wetting.active;
-      }
-      double
-      wall(double phi) const override
-      {
-        return wetting.value(phi);
-      }
-      double
-      wall_derivative(double phi) const override
-      {
-        return wetting.derivative(phi);
-      }
-      double
-      wall_second(double phi) const override
-      {
-        return wetting.second(phi);
-      }
-      double
-      wall_stabiliser() const override
-      {
-        return wetting.stabiliser();
+        return wetting.active ? &wetting : nullptr;
       }
 
     protected:
@@ -347,30 +348,10 @@ namespace livebridge
       convex_second(double phi) const override;
       double
       concave_derivative(double phi) const override;
-      bool
-      has_wall_energy() const override
+      const WallEnergy *
+      plate_energy() const override
       {
-        return true;
-      }
-      double
-      wall(double phi) const override
-      {
-        return wetting.value(phi);
-      }
-      double
-      wall_derivative(double phi) const override
-      {
-        return wetting.derivative(phi);
-      }
-      double
-      wall_second(double phi) const override
-      {
-        return wetting.second(phi);
-      }
-      double
-      wall_stabiliser() const override
-      {
-        return wetting.stabiliser();
+        return &wetting;
       }
       /** 1e-3: the band reaches the foot of the profile at +-pi eps/2. */
       double
