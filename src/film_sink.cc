@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace livebridge
 {
@@ -112,10 +113,30 @@ namespace livebridge
                      update_values | update_quadrature_points |
                        update_JxW_values);
     std::vector<double> phi(nq);
-    const double        h    = parameters.biology.film_thickness;
     const double        b    = ch.plate_gap();
     const double        z_pl = plate == 0 ? -b / 2 : b / 2;
     const bool          axi  = parameters.geometry.axisymmetric();
+    double              h    = parameters.biology.film_thickness;
+    if (contact_radius < 0)
+      {
+        // no foot: reach from the plate to the nearest tissue, and h beyond
+        double nearest = std::numeric_limits<double>::max();
+        for (const auto &cell : dofs.active_cell_iterators())
+          if (cell->is_locally_owned())
+            {
+              fv.reinit(cell);
+              fv[FEValuesExtractors::Scalar(0)].get_function_values(
+                ch.current_solution(), phi);
+              for (unsigned int k = 0; k < nq; ++k)
+                if (phi[k] > 0.5)
+                  nearest =
+                    std::min(nearest,
+                             std::abs(fv.quadrature_point(k)[dim - 1] - z_pl));
+            }
+        nearest = Utilities::MPI::min(nearest, ch.communicator());
+        if (nearest < b)
+          h += nearest;
+      }
     std::vector<double> band(source.size(), 0.0);
     double              total = 0;
     // plate film: weight the band by where the film took its volume in its
@@ -355,9 +376,14 @@ namespace livebridge
                 auto &f = *films[plate];
                 if (f.t1() > t)
                   {
-                    const double owed =
-                      f.root_inflow() - f.at(t, f.inflow0, f.root_inflow());
+                    // at the film's own inflow rate, over the rest of its
+                    // step (a step cut short does not pay it faster)
+                    const double end  = std::min(t + dt, f.t1());
+                    const double owed = f.at(end, f.inflow0, f.root_inflow()) -
+                                        f.at(t, f.inflow0, f.root_inflow());
                     add_film_sink(plate, -1.0, owed / dt, step.source());
+                    if (end < f.t1() * (1 - 1e-12))
+                      continue;
                     f.t0 = f.t1();
                   }
                 if (f.radial)

@@ -58,6 +58,9 @@ namespace livebridge
      * Sink density of one plate's film at the quadrature points: the band
      * inside the foot's edge, given by the contact radius (radial film) or
      * by the plate film's signed distance to the foot (@p plate_film).
+     * A negative contact radius: no foot; the band is the layer of
+     * thickness h beyond the tissue (phi > 1/2) nearest to the plate, so a
+     * bridge that has just left the plate still pays its film's last step.
      */
     void
     add_film_sink(unsigned int         plate,

@@ -428,7 +428,8 @@ namespace livebridge
         }
       const double scale = settings.energy->phase_scale();
       // owned DoFs of phi, for the update norm
-      const std::vector<bool> &is_phi = owned_dof_is_phi;
+      const std::vector<bool> &is_phi  = owned_dof_is_phi;
+      double                   last_du = 0;
       for (unsigned int it = 0; it < settings.max_newton; ++it)
         {
           Timer timer;
@@ -441,9 +442,10 @@ namespace livebridge
             {
               info.linear_iterations += solve_linear(du);
             }
-          catch (const std::exception &)
+          catch (const std::exception &e)
             {
               info.solve_seconds += timer.wall_time();
+              info.failure = std::string("linear solver: ") + e.what();
               break;
             }
           info.solve_seconds += timer.wall_time();
@@ -456,15 +458,26 @@ namespace livebridge
               max_du =
                 std::max(max_du,
                          std::abs(du[locally_owned.nth_index_in_set(k)]));
-          max_du = Utilities::MPI::max(max_du, mpi_communicator);
+          max_du  = Utilities::MPI::max(max_du, mpi_communicator);
+          last_du = max_du;
           if (!std::isfinite(max_du) || max_du > 10 * scale)
-            break;
+            {
+              info.failure = "Newton diverged (update of phi " +
+                             std::to_string(max_du / scale) +
+                             " times the wells' distance)";
+              break;
+            }
           if (max_du <= settings.newton_tolerance * scale)
             {
               info.converged = true;
               break;
             }
         }
+      if (!info.converged && info.failure.empty())
+        info.failure = "Newton not converged in " +
+                       std::to_string(settings.max_newton) +
+                       " iterations (last update of phi " +
+                       std::to_string(last_du / scale) + ")";
       if (!info.converged)
         reject_step();
       else

@@ -56,12 +56,14 @@ namespace livebridge
     }
 
     void
-    StepController::after_newton_failure(const double step)
+    StepController::after_newton_failure(const double       step,
+                                         const std::string &reason)
     {
       dt = step / 4;
       if (dt < min_dt)
         throw std::runtime_error(
-          "phase field: Newton failed with dt below Minimum time step");
+          "phase field: Newton failed with dt below Minimum time step (" +
+          reason + ")");
     }
 
     void
@@ -131,7 +133,7 @@ namespace livebridge
               ++stats.rejected_newton;
               if (hooks.open)
                 hooks.reject();
-              controller.after_newton_failure(dt);
+              controller.after_newton_failure(dt, info.failure);
               continue;
             }
           double factor = controller.growth_factor({}, 1);

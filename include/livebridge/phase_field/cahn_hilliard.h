@@ -78,6 +78,8 @@ namespace livebridge
       unsigned int newton_iterations = 0;
       unsigned int linear_iterations = 0;
       double       residual          = 0;
+      /** Why Newton stopped without converging (empty if it converged). */
+      std::string failure;
       /** Wall time [s] spent in assembly and in the linear solves. */
       double assembly_seconds = 0, solve_seconds = 0;
     };

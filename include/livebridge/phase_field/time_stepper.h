@@ -48,7 +48,7 @@ namespace livebridge
 
       /** Newton failed at @p dt: a quarter of it; throws below Minimum. */
       void
-      after_newton_failure(double dt);
+      after_newton_failure(double dt, const std::string &reason);
       /** The error test failed at @p dt with growth factor @p factor. */
       void
       after_error_rejection(double dt, double factor);
