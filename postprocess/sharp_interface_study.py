@@ -11,7 +11,7 @@ radius. Every extra --set applies to the phase-field runs only (the free
 energy, degree, resolution under study).
 
   sharp_interface_study.py [--set "Section/Name=value"]... [--out DIR]
-      [--bridges] [--caps] [--jobs N]
+      [--bridges] [--caps] [--angles 20,40,...] [--jobs N]
 
 Writes DIR/bridges.csv and DIR/caps.csv and prints markdown tables.
 """
@@ -138,6 +138,8 @@ def main():
     parser.add_argument("--out", default="output/sharp_interface_study")
     parser.add_argument("--bridges", action="store_true")
     parser.add_argument("--caps", action="store_true")
+    parser.add_argument("--angles", default=",".join(map(str, CAP_ANGLES)),
+                        help="cap angles [deg], comma separated")
     parser.add_argument("--jobs", type=int, default=2)
     args = parser.parse_args()
     if not (args.bridges or args.caps):
@@ -163,7 +165,7 @@ def main():
                           100 * r["r_c_error"], r["V_bridge_over_V0"],
                           100 * r["defect"], r["steps"], r["wall_s"]))
         if args.caps:
-            jobs = [(t, CAP_RADIUS_UM) for t in CAP_ANGLES]
+            jobs = [(float(t), CAP_RADIUS_UM) for t in args.angles.split(",")]
             rows = list(pool.map(
                 lambda j: run_cap(j[0], args.set, args.out, j[1]), jobs))
             write_csv(os.path.join(args.out, "caps.csv"), rows)

@@ -42,7 +42,10 @@ namespace livebridge
     {
       constexpr double pi = numbers::PI;
 
-      /** The aggregate: a sphere cut by the plates, of volume V0. */
+      /** The aggregate: a sphere cut by the plates, of volume V0, its
+       *  radius optionally perturbed as Rs (1 + a sin(pi z / b)) (the
+       *  antisymmetric mode, which seeds the pinch-off; Rs corrected so
+       *  that the volume stays V0). */
       template <int dim>
       class CompressedSphere : public InitialShape<dim>
       {
@@ -51,20 +54,26 @@ namespace livebridge
                          const FreeEnergy      &e,
                          const ShapeFrame      &f)
             : InitialShape<dim>(e, f)
+            , a(p.phase_field.perturbation)
         {
           const double b  = f.plate_gap;
           const double V0 = p.geometry.initial_volume();
-          radius          = std::sqrt((V0 / pi + b * b * b / 12) / b);
+          // pi int (Rs^2 (1 + a s)^2 - z^2) dz = pi (Rs^2 b (1 + a^2/2) -
+          // b^3/12): the odd term integrates to zero
+          radius =
+            std::sqrt((V0 / pi + b * b * b / 12) / (b * (1 + a * a / 2)));
         }
         double
         value(const Point<dim> &x, const unsigned int = 0) const override
         {
-          return this->profile(std::hypot(this->radial(x), x[dim - 1]) -
-                               radius);
+          const double z = x[dim - 1];
+          return this->profile(
+            std::hypot(this->radial(x), z) -
+            radius * (1 + a * std::sin(pi * z / this->frame.plate_gap)));
         }
 
       private:
-        double radius;
+        double a, radius;
       };
 
       /** A cylinder r = Rm (1 + a sin(pi z / b)) between the plates, Rm

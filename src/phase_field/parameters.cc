@@ -301,7 +301,13 @@ namespace livebridge
                         "[-] Cylinder: relative amplitude a of the radius "
                         "perturbation R(z) = R (1 + a sin(pi z/b)), the "
                         "Plateau-Rayleigh mode between plates (the mean "
-                        "radius is corrected to keep V0). Range -0.5-0.5.",
+                        "radius is corrected to keep V0). Compressed sphere: "
+                        "the sphere's radius perturbed the same way, "
+                        "Rs (1 + a sin(pi z/b)) at height z (volume kept "
+                        "V0): the seed of the antisymmetric pinch-off mode, "
+                        "which otherwise grows from round-off. The reduced "
+                        "levels have no such mode and ignore it for the "
+                        "compressed sphere. Range -0.5-0.5.",
                         Patterns::Double(-0.5, 0.5));
       prm.add_parameter("Cylinder radius",
                         cylinder_radius,

@@ -99,3 +99,33 @@ TEST(PhaseFieldBridge, Theta150)
 {
   check_bridge(100, 0.3, 150);
 }
+
+// Initial condition/Perturbation on the compressed sphere: the radius
+// Rs (1 + a sin(pi z/b)) seeds the antisymmetric mode (a wider foot on the
+// top plate for a > 0) and the aggregate keeps the volume the user set.
+TEST(PhaseFieldBridge, PerturbedSphereKeepsV0)
+{
+  const double R0 = 100, C = 0.3, a = 0.1, b = 2 * R0 * (1 - C);
+  const auto   out =
+    pf_test::run_scene("static_bridge.prm",
+                       {"Geometry/Aggregate radius=100",
+                        "Geometry/Compression ratio=0.3",
+                        "Initial condition/Perturbation=0.1",
+                        "Phase field/Time stepping/Maximum steps=1"},
+                       "perturbed_sphere");
+  const auto &first = out.records.front();
+  ASSERT_TRUE(first.V_bridge_um3 && first.r_contact_top_um &&
+              first.r_contact_bottom_um);
+  const double pi = dealii::numbers::PI;
+  const double V0 = 4.0 / 3.0 * pi * R0 * R0 * R0;
+  const double Rs =
+    std::sqrt((V0 / pi + b * b * b / 12) / (b * (1 + a * a / 2)));
+  const double top    = std::sqrt(std::pow(Rs * (1 + a), 2) - b * b / 4);
+  const double bottom = std::sqrt(std::pow(Rs * (1 - a), 2) - b * b / 4);
+  std::cout << "V_bridge(0)/V0 " << *first.V_bridge_um3 / V0 << "; r_c top "
+            << *first.r_contact_top_um << " (" << top << "), bottom "
+            << *first.r_contact_bottom_um << " (" << bottom << ")" << std::endl;
+  EXPECT_NEAR(*first.V_bridge_um3 / V0, 1.0, 1e-3);
+  EXPECT_NEAR(*first.r_contact_top_um / top, 1.0, 1e-3);
+  EXPECT_NEAR(*first.r_contact_bottom_um / bottom, 1.0, 1e-3);
+}
