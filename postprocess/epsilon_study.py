@@ -73,6 +73,16 @@ def run_row(scene, eps, sets, out):
             summary.get(source)
         row[column] = float("nan") if value is None else float(value)
     row["defect"] = float(summary.get("max_bridge_volume_defect", "nan"))
+    # the same maximum over the outputs where the neck is still wider than
+    # 10 eps: the trace, without the O((eps/R)^2) profile asymmetry of a
+    # neck a few eps wide
+    t_r = summary.get("t_rupture_h")
+    wide = [abs(vb - vt) / vt for t, rn, vb, vt in zip(
+        series["t_h"], series["R_neck_um"], series["V_bridge_um3"],
+        series["V_tissue_um3"])
+        if rn is not None and rn >= 10 * eps and vt and
+        (t_r is None or t < t_r)]
+    row["defect_wide_neck"] = max(wide) if wide else float("nan")
     row["wall_s"] = float(summary.get("wall_s", "nan"))
     return row
 
@@ -113,21 +123,23 @@ def main():
         table = [rows[(scene, e)] for e in eps]
         with open(os.path.join(args.out, scene + ".csv"), "w",
                   newline="") as f:
-            fields = ["eps_um"] + columns + ["defect", "wall_s", "status"]
+            fields = ["eps_um"] + columns + ["defect", "defect_wide_neck",
+                                             "wall_s", "status"]
             writer = csv.DictWriter(f, fields, extrasaction="ignore")
             writer.writeheader()
             writer.writerows(table)
         print("\n%s (%s)\n" % (scene, " ".join(args.set) or "defaults"))
-        print("| eps µm | " + " | ".join(columns) + " | defect | wall s |")
-        print("|---" * (len(columns) + 3) + "|")
+        print("| eps µm | " + " | ".join(columns) +
+              " | defect | defect (neck > 10 eps) | wall s |")
+        print("|---" * (len(columns) + 4) + "|")
         for r in table:
             if not r["status"].startswith("ok") and columns[0] not in r:
                 print("| %g | %s |" % (r["eps_um"], r["status"]))
                 continue
             cells = ["%.4g" % r.get(c, float("nan")) for c in columns]
-            print("| %g | %s | %.2f %% | %.0f |%s" % (
+            print("| %g | %s | %.2f %% | %.2f %% | %.0f |%s" % (
                 r["eps_um"], " | ".join(cells), 100 * r["defect"],
-                r["wall_s"],
+                100 * r["defect_wide_neck"], r["wall_s"],
                 "" if r["status"] == "ok" else " " + r["status"]))
         ratios = [eps[i] / eps[i + 1] for i in range(len(eps) - 1)]
         if len(table) >= 3 and abs(ratios[-1] - ratios[-2]) < 1e-6:
@@ -138,7 +150,7 @@ def main():
                     extrapolate(finest, ratios[-1])
                 cells.append("not monotone" if result is None else
                              "%.4g ± %.2g (p = %.2f)" % result)
-            print("| extrapolated | " + " | ".join(cells) + " | | |")
+            print("| extrapolated | " + " | ".join(cells) + " | | | |")
 
 
 if __name__ == "__main__":

@@ -155,10 +155,11 @@ TEST(LivingBridge, PlateFilm3DSpeedAndMassBalance)
 }
 
 // small_bridge.prm at eps = 6 um, 3 cells per interface, to 12 h: it
-// ruptures (at 11.0 h with R1* = 28.2 um at the full resolution, eps = 4,
-// docs/validation.md; about 10.5 h and 31.6 um at this resolution),
-// the run goes on after the rupture, the films go on spreading without a
-// foot, and tissue stays conserved through it.
+// ruptures (at 10.92 h with R1* = 29.24 um at the full resolution, eps = 4,
+// docs/validation.md; 10.86 h and 29.72 um at this resolution), the obstacle
+// energy's Newton iteration passes the pinch-off, the run goes on after the
+// rupture, the films go on spreading without a foot, and tissue stays
+// conserved through it.
 TEST(LivingBridge, SmallBridgeRupturesAndTheRunGoesOn)
 {
   const auto out = pf_test::run_prm("small_bridge.prm",
@@ -171,13 +172,13 @@ TEST(LivingBridge, SmallBridgeRupturesAndTheRunGoesOn)
             << " h; mass balance " << out.result.max_mass_balance_error
             << std::endl;
   ASSERT_TRUE(out.result.ruptured);
-  // within 15 % of the full-resolution rupture time
-  EXPECT_NEAR(out.result.t_rupture, 11.0, 0.15 * 11.0);
+  // within 5 % of the full-resolution rupture time
+  EXPECT_NEAR(out.result.t_rupture, 10.92, 0.05 * 10.92);
   const auto R1_star =
     livebridge::radius_before_rupture(out.records, out.result, 2.0);
   ASSERT_TRUE(R1_star);
   std::cout << "R1* " << *R1_star << " um" << std::endl;
-  EXPECT_NEAR(*R1_star, 28.2, 0.2 * 28.2);
+  EXPECT_NEAR(*R1_star, 29.24, 0.05 * 29.24);
   // Stop at rupture = false: the run reached its end time, and the films,
   // unrooted once the feet have left the plates, kept spreading at v_s
   EXPECT_NEAR(out.final_time, 12.0, 1e-9);
