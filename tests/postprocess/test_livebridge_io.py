@@ -5,6 +5,7 @@ Runs livebridge (from $LIVEBRIDGE, else build/livebridge) at level ode:
 the parameters.prm parser must give back what the run was given, the
 Python cylinder model must reproduce the C++ one (R1(t), k_um_per_h,
 rupture time), and the timeseries.csv reader must keep empty cells as NaN.
+Also the Richardson extrapolation of postprocess/epsilon_study.py.
 """
 import os
 import sys
@@ -16,6 +17,7 @@ sys.path.insert(0, os.path.join(HERE, "..", "..", "postprocess"))
 
 import numpy as np  # noqa: E402
 
+import epsilon_study  # noqa: E402
 import livebridge_io as lio  # noqa: E402
 
 BRIDGE = os.path.join(lio.PRM_DIR, "bridge.prm")
@@ -188,6 +190,23 @@ class RealRuns(unittest.TestCase):
         self.assertEqual(caught.exception.returncode, 2)
         self.assertIn("Doubling time", caught.exception.message)
         self.assertFalse(os.path.exists(out))
+
+
+class Extrapolation(unittest.TestCase):
+    """epsilon_study.extrapolate: Richardson from three rows."""
+
+    def test_recovers_limit_and_order(self):
+        for ratio, p in ((2.0, 1.0), (2.0, 2.0), (2 ** 0.5, 1.5)):
+            eps = [1.0, ratio, ratio * ratio]  # finest first
+            values = [3.0 - 0.7 * e ** p for e in eps]
+            x, bar, order = epsilon_study.extrapolate(values, ratio)
+            self.assertAlmostEqual(x, 3.0, places=10)
+            self.assertAlmostEqual(order, p, places=10)
+            self.assertAlmostEqual(bar, 0.7, places=10)
+
+    def test_refuses_diverging_or_oscillating_rows(self):
+        self.assertIsNone(epsilon_study.extrapolate([1.0, 1.5, 1.7], 2))
+        self.assertIsNone(epsilon_study.extrapolate([1.0, 1.2, 0.9], 2))
 
 
 if __name__ == "__main__":
