@@ -155,10 +155,11 @@ TEST(LivingBridge, PlateFilm3DSpeedAndMassBalance)
 }
 
 // small_bridge.prm at eps = 6 um, 3 cells per interface, to 12 h: it
-// ruptures (at 10.92 h with R1* = 29.24 um at the full resolution, eps = 4,
-// docs/validation.md; 10.86 h and 29.72 um at this resolution), the obstacle
-// energy's Newton iteration passes the pinch-off, the run goes on after the
-// rupture, the films go on spreading without a foot, and tissue stays
+// ruptures (at 10.92 h with R1* = 29.24 um at eps = 4 um, 4 cells per
+// interface, docs/validation.md; 10.86 h and 29.72 um at this resolution;
+// the rupture radius is 2 eps = 12 um here, above the scene's 10 um), the
+// obstacle energy's Newton iteration passes the pinch-off, the run goes on
+// after the rupture, the films go on spreading without a foot, and tissue stays
 // conserved through it.
 TEST(LivingBridge, SmallBridgeRupturesAndTheRunGoesOn)
 {
