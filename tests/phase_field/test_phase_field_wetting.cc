@@ -60,6 +60,7 @@ namespace
     const auto        out = pf_test::run_scene("sessile_drop.prm",
                                         {"Mechanics/Contact angle=" + th,
                                                 "Initial condition/Cap angle=90",
+                                                "Phase field/Interface width=4",
                                                 "Output/Interval=1e5"},
                                         "sessile" + th);
     const double      b = 100, eps = 4;
@@ -112,6 +113,7 @@ TEST(PhaseFieldWetting, SmallCapKeepsItsTissue)
   const auto out = pf_test::run_scene("sessile_drop.prm",
                                       {"Mechanics/Contact angle=60",
                                        "Initial condition/Cap radius=20",
+                                       "Phase field/Interface width=4",
                                        "Output/Interval=1e5"},
                                       "sessile_small");
   check_tissue_region(out, 60, 20, 2.0, 5e-2);
@@ -119,6 +121,7 @@ TEST(PhaseFieldWetting, SmallCapKeepsItsTissue)
   const auto quartic = pf_test::run_scene("sessile_drop.prm",
                                           {"Mechanics/Contact angle=60",
                                            "Initial condition/Cap radius=20",
+                                           "Phase field/Interface width=4",
                                            "Phase field/Free energy=tissue",
                                            "Phase field/Degree=1",
                                            "Output/Interval=1e5"},
@@ -126,4 +129,17 @@ TEST(PhaseFieldWetting, SmallCapKeepsItsTissue)
   ASSERT_TRUE(quartic.records.back().V_bridge_um3);
   EXPECT_LT(*quartic.records.back().V_bridge_um3,
             0.1 * 4.0 / 3.0 * dealii::numbers::PI * 20 * 20 * 20);
+}
+
+TEST(PhaseFieldWetting, SessileDropDefaultsKeepTheirTissue)
+{
+  // the scene as shipped (eps = 1.5 µm): the static target for the tissue
+  // outside {phi > 1/2} is 0.3 %, for the angle 0.5 degrees, for the cap's
+  // volume against the 40 µm sphere's 0.5 %
+  const auto out =
+    pf_test::run_scene("sessile_drop.prm", {}, "sessile_defaults");
+  std::cout << "max_bridge_volume_defect "
+            << out.result.max_bridge_volume_defect << std::endl;
+  EXPECT_LT(out.result.max_bridge_volume_defect, 3e-3);
+  check_tissue_region(out, 90, 40, 0.5, 5e-3);
 }
