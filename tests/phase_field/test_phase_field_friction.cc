@@ -19,6 +19,7 @@ namespace
   {
     return pf_test::run_scene("sessile_drop.prm",
                               {"Mechanics/Contact angle=45",
+                               "Phase field/Interface width=4",
                                "Mechanics/Contact line mobility=" + gamma,
                                "Time/End time=" + std::to_string(t_end),
                                "Output/Interval=" + std::to_string(t_end)},
