@@ -56,15 +56,16 @@ namespace
   void
   check_sessile(const double theta_deg)
   {
-    const std::string th  = std::to_string((int)theta_deg);
-    const auto        out = pf_test::run_scene("sessile_drop.prm",
-                                        {"Mechanics/Contact angle=" + th,
-                                                "Initial condition/Cap angle=90",
-                                                "Phase field/Interface width=4",
-                                                "Output/Interval=1e5"},
-                                        "sessile" + th);
+    const std::string th = std::to_string((int)theta_deg);
     const double      b = 100, eps = 4;
-    const double      zp = -b / 2;
+    const auto        out =
+      pf_test::run_scene("sessile_drop.prm",
+                         {"Mechanics/Contact angle=" + th,
+                          "Initial condition/Cap angle=90",
+                          "Phase field/Interface width=" + std::to_string(eps),
+                          "Output/Interval=1e5"},
+                         "sessile" + th);
+    const double                       zp = -b / 2;
     std::vector<std::array<double, 2>> pts;
     for (const auto &x : out.final_shape.contour)
       if (x[1] > zp + 3 * eps)
