@@ -237,7 +237,9 @@ namespace livebridge
         solution = owned;
       };
       interpolate();
-      for (unsigned int i = settings.min_level; i < settings.max_level; ++i)
+      for (unsigned int i = settings.min_level;
+           i < settings.max_level + settings.plate_refinement_levels;
+           ++i)
         {
           if (!mark_cells())
             break;
@@ -265,6 +267,16 @@ namespace livebridge
       std::vector<double>              phi(support.size());
       const FEValuesExtractors::Scalar phi_x(0);
       bool                             changed = false;
+      // a vertex of the cell within plate_refinement_distance of z = +-b/2
+      const auto near_plate = [this](const auto &cell) {
+        if (settings.plate_refinement_levels == 0)
+          return false;
+        for (const unsigned int v : cell->vertex_indices())
+          if (0.5 * settings.plate_gap - std::abs(cell->vertex(v)[dim - 1]) <
+              settings.plate_refinement_distance)
+            return true;
+        return false;
+      };
       for (const auto &cell : dof_handler.active_cell_iterators())
         if (cell->is_locally_owned())
           {
@@ -283,7 +295,11 @@ namespace livebridge
             const bool   in_band =
               band > settings.refinement_threshold || (lo < half && hi > half);
             const unsigned int level = cell->level();
-            if (in_band && level < settings.max_level)
+            const unsigned int target =
+              settings.max_level + (in_band && near_plate(cell)
+                                      ? settings.plate_refinement_levels
+                                      : 0);
+            if (in_band && level < target)
               {
                 cell->set_refine_flag();
                 changed = true;
@@ -293,7 +309,7 @@ namespace livebridge
                 cell->set_coarsen_flag();
                 changed = true;
               }
-            else if (level > settings.max_level)
+            else if (level > target)
               {
                 cell->set_coarsen_flag();
                 changed = true;

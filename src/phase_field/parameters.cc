@@ -276,6 +276,17 @@ namespace livebridge
         "the bulk phases (eps/(12 R) for the quartic well), or the whole bulk "
         "is refined. Range 0 or 1e-12-0.25.",
         Patterns::Double(0, 0.25));
+      prm.add_parameter(
+        "Plate refinement levels",
+        plate_refinement_levels,
+        "[-] Extra refinement levels, above Max level, for the interface "
+        "cells within 3 eps of a plate: the contact lines. Each level halves "
+        "the cells there. The obstacle energy (tissue obstacle) at 4 cells "
+        "per 2 eps holds a contact line whose drive is weak (the "
+        "Plateau-Rayleigh mode of a bridge); 1 extra level frees it at a "
+        "fraction of the cost of refining the whole interface "
+        "(docs/numerics.md). Range 0-4.",
+        Patterns::Integer(0, 4));
       prm.leave_subsection();
 
       prm.enter_subsection("Initial condition");

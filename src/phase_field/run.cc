@@ -41,7 +41,11 @@ namespace livebridge
       s.refinement_threshold    = pf.refinement_threshold > 0
                                     ? pf.refinement_threshold
                                     : s.energy->band_threshold();
-      const bool   tissue       = pf.free_energy != "double well";
+      s.plate_refinement_levels = pf.plate_refinement_levels;
+      // the obstacle profile ends at pi eps/2 from phi = 1/2, the quartic's
+      // band at about 2.3 eps: 3 eps covers the foot of either
+      s.plate_refinement_distance = 3 * s.energy->interface_width();
+      const bool   tissue         = pf.free_energy != "double well";
       const double permeability =
         parameters.flow.effective_permeability(parameters.mechanics);
       // combinations of parameters this level cannot honour

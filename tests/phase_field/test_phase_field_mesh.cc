@@ -5,6 +5,9 @@
 // must give the GridGenerator result to round-off; the 3D cylinder (an
 // unstructured quad disk, extruded) must give the initial state of the
 // GridGenerator cylinder to discretisation accuracy.
+#include <deal.II/base/function.h>
+#include <deal.II/base/mpi.h>
+
 #include <gtest/gtest.h>
 
 #include "pf_test_tools.h"
@@ -80,4 +83,79 @@ TEST(PhaseFieldMesh, GmshCylinder3D)
       EXPECT_NEAR(*r->r_contact_bottom_um / rc, 1.0, 0.02);
     }
   EXPECT_NEAR(*b.V_bridge_um3 / *a.V_bridge_um3, 1.0, 0.01);
+}
+
+namespace
+{
+  /** A ball of radius R about the origin with the quartic's profile. */
+  class Ball : public dealii::Function<2>
+  {
+  public:
+    Ball(const double R, const double eps)
+        : R(R)
+        , eps(eps)
+    {
+    }
+    double
+    value(const dealii::Point<2> &p, unsigned int = 0) const override
+    {
+      return 0.5 * (1 - std::tanh((p.norm() - R) / eps));
+    }
+
+  private:
+    const double R, eps;
+  };
+} // namespace
+
+TEST(PhaseFieldMesh, PlateRefinementRefinesOnlyTheContactLines)
+{
+  // a ball of radius 100 um cut by the plates at z = +-70 um (the interface
+  // meets them at r = 71.4 um): with one plate level the band cells within
+  // 3 eps of a plate are one level finer than the band elsewhere
+  livebridge::SceneParameters p;
+  p.read(std::string(LIVEBRIDGE_SOURCE_DIR) +
+           "/prm/verification/static_bridge.prm",
+         {"Mesh/Plate refinement levels=1"});
+  auto s      = livebridge::phase_field::make_settings(p);
+  s.min_level = 2;
+  s.max_level = 5;
+  livebridge::phase_field::CahnHilliard<2> ch(MPI_COMM_WORLD, s);
+  ch.make_mesh();
+  const double eps = s.energy->interface_width(), b = s.plate_gap;
+  ASSERT_EQ(s.plate_refinement_levels, 1u);
+  EXPECT_NEAR(s.plate_refinement_distance, 3 * eps, 1e-12);
+  ch.set_initial_condition(Ball(100, eps));
+  unsigned int finest_at_plates = 0, finest_elsewhere = 0, n_finest = 0;
+  for (const auto &cell : ch.get_triangulation().active_cell_iterators())
+    if (cell->is_locally_owned())
+      {
+        double wall_distance = b;
+        for (const unsigned int v : cell->vertex_indices())
+          wall_distance =
+            std::min(wall_distance, 0.5 * b - std::abs(cell->vertex(v)[1]));
+        const unsigned int level = cell->level();
+        if (wall_distance < 3 * eps)
+          finest_at_plates = std::max(finest_at_plates, level);
+        else if (wall_distance > 6 * eps)
+          finest_elsewhere = std::max(finest_elsewhere, level);
+        if (level == s.max_level + 1)
+          {
+            ++n_finest;
+            // only at the contact lines: in the band (phi (1 - phi) > 1e-3,
+            // within 3.5 eps of |p| = 100) and near a plate (its parent had
+            // a vertex within 3 eps of one)
+            EXPECT_LT(std::abs(cell->center().norm() - 100),
+                      3.5 * eps + 2 * cell->diameter());
+            EXPECT_LT(wall_distance,
+                      3 * eps + 2 * cell->extent_in_direction(1));
+          }
+      }
+  finest_at_plates =
+    dealii::Utilities::MPI::max(finest_at_plates, MPI_COMM_WORLD);
+  finest_elsewhere =
+    dealii::Utilities::MPI::max(finest_elsewhere, MPI_COMM_WORLD);
+  n_finest = dealii::Utilities::MPI::sum(n_finest, MPI_COMM_WORLD);
+  EXPECT_EQ(finest_at_plates, s.max_level + 1);
+  EXPECT_EQ(finest_elsewhere, s.max_level);
+  EXPECT_GT(n_finest, 0u);
 }

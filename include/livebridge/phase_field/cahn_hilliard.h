@@ -51,6 +51,10 @@ namespace livebridge
       unsigned int coarse_cells_across_gap = 1;
       unsigned int min_level = 2, max_level = 4;
       double       refinement_threshold = 1e-3;
+      /** Interface cells within plate_refinement_distance of a plate are
+       *  refined to max_level + plate_refinement_levels (contact lines). */
+      unsigned int plate_refinement_levels   = 0;
+      double       plate_refinement_distance = 0;
       /** The free energy (bulk, gradient and plate terms). */
       std::shared_ptr<const FreeEnergy> energy =
         std::make_shared<GenericDoubleWell>(1, 1, 0, 1);

@@ -66,6 +66,8 @@ namespace livebridge
       unsigned int refinement_interval = 5;
       /** phi(1-phi) above which a cell is in the interface band. */
       double refinement_threshold = 0;
+      /** Extra levels for interface cells near the plates (contact lines). */
+      unsigned int plate_refinement_levels = 0;
 
       // --- Time stepping ---
       /** implicit | convex splitting | bdf2 */
