@@ -90,8 +90,18 @@ namespace livebridge
                             "Phase field/Time stepping/Scheme",
                             pf.scheme,
                             "moving plates (Geometry/Plate separation speed > "
-                            "0) need Scheme = implicit or convex splitting "
-                            "(the ALE mass term is first order)");
+                            "0) need Scheme = implicit, convex splitting or "
+                            "stabilised linear (the ALE mass term is first "
+                            "order)");
+        if (pf.scheme == "stabilised linear" &&
+            pf.free_energy == "tissue obstacle")
+          throw_input_error(parameters.source(),
+                            "Phase field/Time stepping/Scheme",
+                            pf.scheme,
+                            "not with Free energy = tissue obstacle: its "
+                            "stiff wells outside [0, 1] would need a "
+                            "stabiliser of their curvature; use implicit, "
+                            "convex splitting or bdf2");
       }
   }
 

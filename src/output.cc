@@ -160,6 +160,12 @@ namespace livebridge
   }
 
   void
+  JsonSummary::add_null(const std::string &key)
+  {
+    entries.emplace_back(key, "null");
+  }
+
+  void
   JsonSummary::add(const std::string &key, const bool value)
   {
     entries.emplace_back(key, value ? "true" : "false");

@@ -129,6 +129,11 @@ namespace livebridge
               : std::optional<double>());
     s.add("steps", result.steps);
     s.add("wall_s", wall_seconds);
+    s.add("status", result.failure_reason.empty() ? "completed" : "failed");
+    if (result.failure_reason.empty())
+      s.add_null("failure_reason");
+    else
+      s.add("failure_reason", result.failure_reason);
     s.write(output_directory + "/summary.json");
   }
 

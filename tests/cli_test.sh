@@ -70,11 +70,17 @@ expect_error "angle with double well" "Contact angle = 60: not available at Mode
   --set "Mechanics/Contact angle=60" "$src/prm/verification/pfhub_bm1b.prm"
 expect_error "bdf2 with moving plates" "Scheme = bdf2" \
   --set "Phase field/Time stepping/Scheme=bdf2" "$src/prm/forced_rupture.prm"
+expect_error "explicit euler with moving plates" "Scheme = explicit euler" \
+  --set "Phase field/Time stepping/Scheme=explicit euler" "$src/prm/forced_rupture.prm"
+expect_error "stabilised linear with the obstacle" "Scheme = stabilised linear: not with Free energy = tissue obstacle" \
+  --set "Phase field/Time stepping/Scheme=stabilised linear" "$src/prm/verification/static_bridge.prm"
 
 # And good input works and writes the contract's files.
 rm -rf out
 if "$exe" --output out --set "Model/Level=ode" "$good" >stdout 2>stderr &&
-   [ -s out/timeseries.csv ] && [ -s out/summary.json ]; then
+   [ -s out/timeseries.csv ] && [ -s out/summary.json ] &&
+   grep -q '"status": "completed"' out/summary.json &&
+   grep -q '"failure_reason": null' out/summary.json; then
   echo "ok   [good input runs]"
 else
   echo "FAIL [good input runs]: $(cat stderr)"; fail=1
@@ -111,7 +117,9 @@ rc=$?
 if [ "$rc" -eq 1 ] && grep -q "Newton failed" stderr &&
    [ "$(wc -l <stderr)" -eq 1 ] && [ -s out/timeseries.csv ] &&
    [ -s out/summary.json ] && [ -s out/solution_0000.pvtu ] &&
-   grep -q '"failure"' out/solver_statistics.json; then
+   grep -q '"failure"' out/solver_statistics.json &&
+   grep -q '"status": "failed"' out/summary.json &&
+   grep -q '"failure_reason": "Newton failed' out/summary.json; then
   echo "ok   [failed run keeps its outputs]: $(cat stderr)"
 else
   echo "FAIL [failed run keeps its outputs]: exit $rc, $(cat stderr)"; fail=1

@@ -5,6 +5,7 @@
 #include <array>
 #include <limits>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace livebridge
@@ -22,6 +23,10 @@ namespace livebridge
     double max_bridge_volume_defect = 0.0;
     /** Gap at rupture over the initial gap (plates pulled apart only). */
     double tearing_gap_ratio = std::numeric_limits<double>::quiet_NaN();
+    /** Why the run stopped before its end time (empty: it reached it, or
+     *  stopped at rupture or at a steady state); summary.json reports it as
+     *  status "failed" with this failure_reason. */
+    std::string failure_reason;
   };
 
   /** Least-squares slope of y(t). Needs at least two distinct t. */

@@ -85,6 +85,9 @@ namespace livebridge
     add(const std::string &key, const std::string &value);
     void
     add(const std::string &key, const char *value);
+    /** key: null (a value that does not exist in this run). */
+    void
+    add_null(const std::string &key);
     void
     add(const std::string &key, bool value);
     void

@@ -37,10 +37,15 @@ namespace livebridge
       const FreeEnergy &e     = *settings.energy;
       const Mobility   &M_of  = settings.mobility;
       const double      kappa = e.gradient_coefficient();
-      const bool        split = split_energy;
-      // convex splitting: f_w + S psi^2/2 implicit, -S psi^2/2 explicit
-      const double S        = split ? e.wall_stabiliser() : 0.0;
-      const double m        = 0.5 * (e.c_alpha() + e.c_beta());
+      const bool split = energy_treatment == EnergyTreatment::convex_splitting;
+      const bool linearised  = energy_treatment == EnergyTreatment::linearised;
+      const bool lagged_flux = explicit_flux;
+      // convex splitting: f_w + S psi^2/2 implicit, -S psi^2/2 explicit;
+      // linearised: f_w'(phi^n) + S (phi^{n+1} - phi^n), likewise f'
+      const double S        = split        ? e.wall_stabiliser()
+                              : linearised ? e.linear_wall_stabiliser()
+                                           : 0.0;
+      const double S_bulk   = linearised ? e.bulk_stabiliser() : 0.0;
       const double friction = settings.contact_line_mobility > 0
                                 ? 1.0 / (settings.contact_line_mobility * dt)
                                 : 0.0;
@@ -66,7 +71,7 @@ namespace livebridge
       const double                a1           = time_derivative.a1;
       const double                a2           = time_derivative.a2;
       const bool                  three_levels = a2 != 0;
-      std::vector<Tensor<1, dim>> grad_phi(nq), grad_mu(nq);
+      std::vector<Tensor<1, dim>> grad_phi(nq), grad_mu(nq), grad_mu_old(nq);
       std::vector<double>         sv(n), sc(n);
       std::vector<Tensor<1, dim>> sgv(n), sgc(n);
       std::vector<unsigned int>   component(n);
@@ -92,6 +97,8 @@ namespace livebridge
             fe_values[phi_x].get_function_gradients(solution, grad_phi);
             fe_values[mu_x].get_function_values(solution, mu);
             fe_values[mu_x].get_function_gradients(solution, grad_mu);
+            if (lagged_flux)
+              fe_values[mu_x].get_function_gradients(old_solution, grad_mu_old);
             const std::size_t first = cell->active_cell_index() * nq;
             for (unsigned int q = 0; q < nq; ++q)
               {
@@ -108,16 +115,24 @@ namespace livebridge
                 const Tensor<1, dim> v = transport.velocity.empty()
                                            ? Tensor<1, dim>()
                                            : transport.velocity[first + q];
-                // f' at phi^{n+1}, or split: convex part at phi^{n+1},
-                // concave part at phi^n
+                // f' at phi^{n+1}; split: convex part at phi^{n+1}, concave
+                // part at phi^n; linearised: f'(phi^n) + S (phi - phi^n)
                 const double fprime = split ? e.convex_derivative(phi[q]) +
                                                 e.concave_derivative(phi_old[q])
-                                            : e.bulk_derivative(phi[q]);
-                const double f2 =
-                  split ? e.convex_second(phi[q]) : e.bulk_second(phi[q]);
+                                      : linearised
+                                        ? e.bulk_derivative(phi_old[q]) +
+                                            S_bulk * (phi[q] - phi_old[q])
+                                        : e.bulk_derivative(phi[q]);
+                const double f2     = split        ? e.convex_second(phi[q])
+                                      : linearised ? S_bulk
+                                                   : e.bulk_second(phi[q]);
                 // mobility lagged in phi (linear in mu^{n+1}, energy stable)
                 const double M =
                   M_of.at_fraction(e.tissue_fraction(phi_old[q]));
+                // explicit Euler: flux and advection at t_n
+                const Tensor<1, dim> flux =
+                  M * (lagged_flux ? grad_mu_old[q] : grad_mu[q]);
+                const double advected = lagged_flux ? phi_old[q] : phi[q];
                 // shape values and gradients at q, evaluated once; FE_Q x
                 // FE_Q is primitive, so shape k is nonzero only in its own
                 // component and sv/sgv (phi) or sc/sgc (mu) is zero
@@ -140,7 +155,7 @@ namespace livebridge
                     // residual (phi equation tested with vi, mu equation with
                     // ci)
                     cell_rhs(i) -= ((rate - g_phi - source) * vi +
-                                    (M * grad_mu[q] - phi[q] * v) * gvi +
+                                    (flux - advected * v) * gvi +
                                     (mu[q] - fprime - g_mu) * ci -
                                     kappa * grad_phi[q] * gci) *
                                    w;
@@ -149,8 +164,10 @@ namespace livebridge
                     // runs over the shapes of the component it involves
                     if (component[i] == 0)
                       {
-                        const double phi_coefficient = (a0 * vi - v * gvi) * w;
-                        const Tensor<1, dim> mu_coefficient = (M * w) * gvi;
+                        const double phi_coefficient =
+                          (a0 * vi - (lagged_flux ? 0.0 : v * gvi)) * w;
+                        const Tensor<1, dim> mu_coefficient =
+                          (lagged_flux ? 0.0 : M * w) * gvi;
                         for (const unsigned int j : phi_shapes)
                           cell_matrix(i, j) += sv[j] * phi_coefficient;
                         for (const unsigned int j : mu_shapes)
@@ -184,11 +201,12 @@ namespace livebridge
                         const double w =
                           weight(fe_face.quadrature_point(q)) * fe_face.JxW(q);
                         const double r_wall =
-                          (e.wall_derivative(fphi[q]) + S * (fphi[q] - m)) -
-                          S * (fphi_old[q] - m) +
-                          friction * (fphi[q] - fphi_old[q]);
+                          e.wall_derivative(linearised ? fphi_old[q]
+                                                       : fphi[q]) +
+                          (S + friction) * (fphi[q] - fphi_old[q]);
                         const double d_wall =
-                          e.wall_second(fphi[q]) + S + friction;
+                          (linearised ? 0.0 : e.wall_second(fphi[q])) + S +
+                          friction;
                         for (unsigned int i = 0; i < n; ++i)
                           {
                             const double ci = fe_face[mu_x].value(i, q);
@@ -372,11 +390,12 @@ namespace livebridge
     StepInfo
     CahnHilliard<dim>::step(const double dt, const TimeScheme &scheme)
     {
-      oldest_solution = older_solution;
-      older_solution  = old_solution;
-      old_solution    = solution;
-      time_derivative = scheme.time_derivative(dt);
-      split_energy    = scheme.splits_energy();
+      oldest_solution  = older_solution;
+      older_solution   = old_solution;
+      old_solution     = solution;
+      time_derivative  = scheme.time_derivative(dt);
+      energy_treatment = scheme.energy_treatment();
+      explicit_flux    = scheme.explicit_flux();
       StepInfo info;
       Vector   u(locally_owned, mpi_communicator),
         du(locally_owned, mpi_communicator);
@@ -407,23 +426,36 @@ namespace livebridge
       if (block_preconditioner)
         {
           typename BlockPreconditioner<dim>::Coefficients k;
-          const FreeEnergy &energy = *settings.energy;
-          const bool        split  = split_energy;
-          k.a0                     = time_derivative.a0;
-          k.mobility               = settings.mobility;
-          k.energy                 = settings.energy;
-          k.bulk_curvature         = [&energy, split](const double phi) {
-            return split ? energy.convex_second(phi) : energy.bulk_second(phi);
+          const FreeEnergy     &energy    = *settings.energy;
+          const EnergyTreatment treatment = energy_treatment;
+          const double S_bulk = treatment == EnergyTreatment::linearised
+                                  ? energy.bulk_stabiliser()
+                                  : 0.0;
+          k.a0                = time_derivative.a0;
+          k.mobility          = settings.mobility;
+          k.energy            = settings.energy;
+          k.bulk_curvature    = [&energy, treatment, S_bulk](const double phi) {
+            return treatment == EnergyTreatment::convex_splitting
+                        ? energy.convex_second(phi)
+                      : treatment == EnergyTreatment::linearised
+                        ? S_bulk
+                        : energy.bulk_second(phi);
           };
           const double friction =
             settings.contact_line_mobility > 0
               ? 1.0 / (settings.contact_line_mobility * dt)
               : 0.0;
-          const double S = split ? energy.wall_stabiliser() : 0.0;
+          const bool   linearised = treatment == EnergyTreatment::linearised;
+          const double S = treatment == EnergyTreatment::convex_splitting
+                             ? energy.wall_stabiliser()
+                           : linearised ? energy.linear_wall_stabiliser()
+                                        : 0.0;
           if (energy.has_wall_energy() || friction > 0)
-            k.wall_curvature = [&energy, S, friction](const double phi) {
-              return energy.wall_second(phi) + S + friction;
-            };
+            k.wall_curvature =
+              [&energy, S, friction, linearised](const double phi) {
+                return (linearised ? 0.0 : energy.wall_second(phi)) + S +
+                       friction;
+              };
           block_preconditioner->update(k, old_solution);
         }
       const double scale = settings.energy->phase_scale();
@@ -467,7 +499,7 @@ namespace livebridge
                              " times the wells' distance)";
               break;
             }
-          if (max_du <= settings.newton_tolerance * scale)
+          if (max_du <= settings.newton_tolerance * scale || scheme.is_linear())
             {
               info.converged = true;
               break;

@@ -19,6 +19,41 @@ namespace livebridge
       return std::clamp((phi - c_alpha()) / (c_beta() - c_alpha()), 0.0, 1.0);
     }
 
+    namespace
+    {
+      /** Half the largest |g(phi)| over 401 points of [c_alpha, c_beta]. */
+      template <typename Curvature>
+      double
+      half_largest(const FreeEnergy &e, const Curvature &g)
+      {
+        double largest = 0;
+        for (unsigned int k = 0; k <= 400; ++k)
+          largest =
+            std::max(largest,
+                     std::abs(g(e.c_alpha() +
+                                (e.c_beta() - e.c_alpha()) * k / 400.0)));
+        return 0.5 * largest;
+      }
+    } // namespace
+
+    double
+    FreeEnergy::bulk_stabiliser() const
+    {
+      return half_largest(*this, [this](const double phi) {
+        return bulk_second(phi);
+      });
+    }
+
+    double
+    FreeEnergy::linear_wall_stabiliser() const
+    {
+      return has_wall_energy() ? half_largest(*this,
+                                              [this](const double phi) {
+                                                return wall_second(phi);
+                                              })
+                               : 0.0;
+    }
+
     double
     FreeEnergy::tissue_profile(const double d) const
     {

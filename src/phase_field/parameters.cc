@@ -152,7 +152,12 @@ namespace livebridge
         "from the quadratic extrapolation of the last three states and dt "
         "adapted as (Tolerance/error)^(1/3), step ratio at most 2; the "
         "free-energy check is kept (contact-line friction stays backward "
-        "Euler). See docs/numerics.md.",
+        "Euler). 'explicit euler': phi^{n+1} = phi^n + dt div(M grad mu^n) "
+        "(mu^{n+1} from phi^{n+1}), the explicit codes' scheme, stable only "
+        "below dt ~ h^4/(M kappa). 'stabilised linear': backward Euler with "
+        "f'(phi^n) + S (phi^{n+1} - phi^n), S half the largest |f''| on the "
+        "wells' interval (likewise the wetting term): one linear solve per "
+        "step, energy stable. See docs/numerics.md.",
         Patterns::Selection(selection(time_scheme_names())));
       prm.add_parameter("Initial time step",
                         initial_dt,

@@ -201,11 +201,14 @@ namespace livebridge
               break;
             }
 
-        const StepStatistics &st          = stepper.statistics();
-        out.records                       = recorder.records();
-        out.result.ruptured               = rupture.ruptured();
-        out.result.t_rupture              = rupture.time();
-        out.result.tearing_gap_ratio      = rupture.tearing_gap_ratio();
+        const StepStatistics &st     = stepper.statistics();
+        out.records                  = recorder.records();
+        out.result.ruptured          = rupture.ruptured();
+        out.result.t_rupture         = rupture.time();
+        out.result.tearing_gap_ratio = rupture.tearing_gap_ratio();
+        out.result.failure_reason =
+          failure.empty() ? std::string()
+                          : failure + " at t = " + format_number(t) + " h";
         out.result.steps                  = st.steps;
         out.result.max_mass_balance_error = recorder.max_mass_balance_error();
         out.max_energy_increase           = st.max_energy_increase;

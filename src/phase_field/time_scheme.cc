@@ -133,7 +133,11 @@ namespace livebridge
     std::vector<std::string>
     time_scheme_names()
     {
-      return {"implicit", "convex splitting", "bdf2"};
+      return {"implicit",
+              "convex splitting",
+              "bdf2",
+              "explicit euler",
+              "stabilised linear"};
     }
 
     std::unique_ptr<TimeScheme>
@@ -145,6 +149,10 @@ namespace livebridge
         return std::make_unique<ConvexSplitting>();
       if (name == "bdf2")
         return std::make_unique<BDF2>();
+      if (name == "explicit euler")
+        return std::make_unique<ExplicitEuler>();
+      if (name == "stabilised linear")
+        return std::make_unique<StabilisedLinear>();
       throw std::invalid_argument("unknown time scheme '" + name + "'");
     }
   } // namespace phase_field

@@ -327,9 +327,11 @@ namespace livebridge
        *  oldest (n-2, for the BDF2 error estimate). */
       Vector solution, old_solution, older_solution, oldest_solution;
       bool   has_older = false;
-      /** d phi/dt and the energy splitting of the current step (step()). */
-      TimeDerivative time_derivative;
-      bool           split_energy = false;
+      /** d phi/dt, the treatment of f' and the flux of the current step
+       *  (step()). */
+      TimeDerivative  time_derivative;
+      EnergyTreatment energy_treatment = EnergyTreatment::implicit;
+      bool            explicit_flux    = false;
       /** Direct solver kept between Newton iterations and steps: symbolic
        *  factorisation once per mesh (cahn_hilliard_step.cc). */
       struct DirectSolverCache;

@@ -124,6 +124,13 @@ namespace livebridge
         return has_wall_energy() ? plate_energy()->stabiliser() : 0.0;
       }
 
+      /** Half the largest |f''| and |f_w''| on [c_alpha, c_beta] (sampled):
+       *  the stabilisers of the linearised step. */
+      double
+      bulk_stabiliser() const;
+      double
+      linear_wall_stabiliser() const;
+
       /** c_beta - c_alpha: the scale of phi in tolerances. */
       double
       phase_scale() const

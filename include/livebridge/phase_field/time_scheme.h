@@ -23,6 +23,20 @@ namespace livebridge
       double       dt = 0, dt1 = 0, dt2 = 0;
     };
 
+    /** How a step evaluates f' and the plate term f_w'. */
+    enum class EnergyTreatment
+    {
+      /** f'(phi^{n+1}), f_w'(phi^{n+1}): nonlinear, solved by Newton. */
+      implicit,
+      /** Eyre's convex splitting: the convex part of f' and the stabilised
+       *  f_w' at phi^{n+1}, the concave parts at phi^n. */
+      convex_splitting,
+      /** f'(phi^n) + S (phi^{n+1} - phi^n) with S half the largest |f''| on
+       *  the wells' interval (likewise f_w'): linear, one solve per step,
+       *  energy stable for such S (Shen and Yang 2010). */
+      linearised
+    };
+
     /** d phi/dt ~ a0 phi^{n+1} + a1 phi^n + a2 phi^{n-1}. */
     struct TimeDerivative
     {
@@ -59,9 +73,23 @@ namespace livebridge
       /** The name used by Phase field/Time stepping/Scheme. */
       virtual std::string
       name() const = 0;
-      /** true: Eyre's convex splitting (concave parts explicit). */
+      /** How f' and f_w' enter the step. */
+      virtual EnergyTreatment
+      energy_treatment() const
+      {
+        return EnergyTreatment::implicit;
+      }
+      /** true: the flux M grad mu (and the advection) at t_n, so phi^{n+1}
+       *  follows from phi^n by a mass-matrix solve (explicit Euler). */
       virtual bool
-      splits_energy() const
+      explicit_flux() const
+      {
+        return false;
+      }
+      /** true: the step's equations are linear in (phi, mu)^{n+1}, so one
+       *  Newton iteration (one linear solve) solves them. */
+      virtual bool
+      is_linear() const
       {
         return false;
       }
@@ -120,8 +148,62 @@ namespace livebridge
       {
         return "convex splitting";
       }
+      EnergyTreatment
+      energy_treatment() const override
+      {
+        return EnergyTreatment::convex_splitting;
+      }
+    };
+
+    /**
+     * Forward Euler in phi, the scheme of the explicit phase-field codes:
+     * phi^{n+1} = phi^n + dt div(M grad mu^n), then mu^{n+1} from phi^{n+1}.
+     * Stable only below dt ~ h^4/(M kappa); beyond it the update grows until
+     * Newton reports divergence. The baseline of the stability map.
+     */
+    class ExplicitEuler : public TimeScheme
+    {
+    public:
+      std::string
+      name() const override
+      {
+        return "explicit euler";
+      }
       bool
-      splits_energy() const override
+      explicit_flux() const override
+      {
+        return true;
+      }
+      /** The ALE mass term of moving plates is tested with the implicit
+       *  flux only. */
+      bool
+      supports_moving_plates() const override
+      {
+        return false;
+      }
+    };
+
+    /**
+     * The linearly stabilised semi-implicit step (backward Euler with
+     * f'(phi^n) + S (phi^{n+1} - phi^n)): one linear solve per step, no
+     * Newton, energy stable for S at least half the largest |f''| (its
+     * energy law is on the true free energy).
+     */
+    class StabilisedLinear : public ImplicitEuler
+    {
+    public:
+      std::string
+      name() const override
+      {
+        return "stabilised linear";
+      }
+      EnergyTreatment
+      energy_treatment() const override
+      {
+        return EnergyTreatment::linearised;
+      }
+      bool
+      is_linear() const override
       {
         return true;
       }

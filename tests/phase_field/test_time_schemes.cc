@@ -1,0 +1,190 @@
+// The time schemes of the Cahn-Hilliard core on a smooth spinodal evolution
+// (fixed mesh, fixed steps): each converges in dt at its order to the same
+// semi-discrete solution; explicit Euler fails cleanly (a reason, no crash)
+// beyond its step limit; the energy-stable schemes keep F decreasing at a
+// step 100 times that limit.
+#include <deal.II/base/function.h>
+#include <deal.II/base/numbers.h>
+
+#include <livebridge/phase_field/cahn_hilliard.h>
+#include <livebridge/phase_field/time_scheme.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace
+{
+  using namespace dealii;
+  using livebridge::phase_field::CahnHilliard;
+  using livebridge::phase_field::CahnHilliardSettings;
+  using livebridge::phase_field::create_time_scheme;
+  using Vector = CahnHilliard<2>::Vector;
+
+  /** 1/2 + 0.2 cos(pi x) cos(pi (z + 1/2)) + 0.05 cos(3 pi x): two modes,
+   *  both with zero normal derivative on the slab [-1,1] x [-1/2,1/2]. */
+  class Initial : public Function<2>
+  {
+  public:
+    double
+    value(const Point<2> &p, const unsigned int = 0) const override
+    {
+      const double pi = numbers::PI;
+      return 0.5 + 0.2 * std::cos(pi * p[0]) * std::cos(pi * (p[1] + 0.5)) +
+             0.05 * std::cos(3 * pi * p[0]);
+    }
+  };
+
+  CahnHilliardSettings
+  settings()
+  {
+    CahnHilliardSettings s;
+    s.axisymmetric  = false;
+    s.plate_gap     = 1.0;
+    s.domain_radius = 1.0;
+    s.min_level = s.max_level = 2;
+    s.energy = std::make_shared<livebridge::phase_field::GenericDoubleWell>(
+      1.0, 1e-3, 0, 1);
+    s.mobility.constant = 1.0;
+    s.degree            = 1;
+    s.newton_tolerance  = 1e-12;
+    s.max_newton        = 20;
+    return s;
+  }
+
+  struct SchemeRun
+  {
+    Vector              solution;
+    bool                completed = false;
+    std::string         failure;
+    std::vector<double> energies;
+  };
+
+  /** n_steps fixed steps of the named scheme to t_end. */
+  SchemeRun
+  evolve(const std::string &scheme_name,
+         const unsigned int n_steps,
+         const double       t_end)
+  {
+    CahnHilliard<2> ch(MPI_COMM_WORLD, settings());
+    ch.make_mesh();
+    ch.set_initial_condition(Initial());
+    const auto   scheme = create_time_scheme(scheme_name);
+    const double dt     = t_end / n_steps;
+    SchemeRun    run;
+    run.energies.push_back(ch.energy());
+    for (unsigned int k = 0; k < n_steps; ++k)
+      {
+        const auto info = ch.step(dt, *scheme);
+        if (!info.converged)
+          {
+            run.failure = info.failure;
+            return run;
+          }
+        scheme->accept(dt);
+        run.energies.push_back(ch.energy());
+      }
+    run.completed = true;
+    run.solution.reinit(ch.get_dof_handler().locally_owned_dofs(),
+                        MPI_COMM_WORLD);
+    run.solution = ch.current_solution();
+    return run;
+  }
+
+  double
+  distance(const Vector &a, const Vector &b)
+  {
+    Vector d(a);
+    d -= b;
+    return d.l2_norm() / std::sqrt(static_cast<double>(d.size()));
+  }
+
+  const double t_end = 0.02;
+
+  /** The semi-discrete solution at t_end: BDF2 with 6400 steps. */
+  const Vector &
+  reference()
+  {
+    static const SchemeRun run = evolve("bdf2", 6400, t_end);
+    return run.solution;
+  }
+
+  void
+  check_order(const std::string &scheme, const double order)
+  {
+    std::vector<double> e;
+    for (const unsigned int n : {100u, 200u, 400u})
+      {
+        const SchemeRun run = evolve(scheme, n, t_end);
+        ASSERT_TRUE(run.completed) << scheme << ": " << run.failure;
+        e.push_back(distance(run.solution, reference()));
+      }
+    const double p = std::log2(e[1] / e[2]);
+    std::cout << scheme << ": errors " << e[0] << ' ' << e[1] << ' ' << e[2]
+              << ", order " << p << std::endl;
+    EXPECT_GT(p, order - 0.15);
+    EXPECT_LT(p, order + 0.3);
+  }
+} // namespace
+
+TEST(TimeSchemes, ImplicitEulerIsFirstOrder)
+{
+  check_order("implicit", 1);
+}
+TEST(TimeSchemes, ConvexSplittingIsFirstOrder)
+{
+  check_order("convex splitting", 1);
+}
+TEST(TimeSchemes, BDF2IsSecondOrder)
+{
+  check_order("bdf2", 2);
+}
+TEST(TimeSchemes, ExplicitEulerIsFirstOrder)
+{
+  check_order("explicit euler", 1);
+}
+TEST(TimeSchemes, StabilisedLinearIsFirstOrder)
+{
+  check_order("stabilised linear", 1);
+}
+
+// Explicit Euler's limit on this mesh, located by doubling dt until a run
+// of 200 steps fails; beyond it the run stops with a reason. The
+// energy-stable schemes, at 100 times that step, decrease F at every step.
+TEST(TimeSchemes, ExplicitEulerFailsCleanlyAndStableSchemesDoNot)
+{
+  double stable = 0, unstable = 0;
+  for (double dt = 1e-5; dt < 1; dt *= 2)
+    {
+      const SchemeRun run = evolve("explicit euler", 200, 200 * dt);
+      if (run.completed)
+        stable = dt;
+      else
+        {
+          unstable = dt;
+          EXPECT_NE(run.failure.find("diverged"), std::string::npos)
+            << run.failure;
+          break;
+        }
+    }
+  std::cout << "explicit Euler: stable at dt = " << stable
+            << ", fails at dt = " << unstable << std::endl;
+  ASSERT_GT(unstable, 0);
+  for (const std::string scheme : {"convex splitting", "stabilised linear"})
+    {
+      const SchemeRun run = evolve(scheme, 50, 50 * 100 * unstable);
+      ASSERT_TRUE(run.completed) << scheme << ": " << run.failure;
+      double largest_rise = -1e300;
+      for (std::size_t k = 1; k < run.energies.size(); ++k)
+        largest_rise =
+          std::max(largest_rise, run.energies[k] - run.energies[k - 1]);
+      std::cout << scheme << " at dt = " << 100 * unstable
+                << ": largest F^{n+1} - F^n = " << largest_rise << ", F "
+                << run.energies.front() << " -> " << run.energies.back()
+                << std::endl;
+      EXPECT_LT(largest_rise, 1e-12 * std::abs(run.energies.front()));
+      EXPECT_LT(run.energies.back(), run.energies.front());
+    }
+}
