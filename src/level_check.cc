@@ -56,6 +56,12 @@ namespace livebridge
       }
     else if (level == "phasefield")
       {
+        if (pf.min_dt > pf.max_dt)
+          throw_input_error(parameters.source(),
+                            "Phase field/Time stepping/Minimum time step",
+                            format_number(pf.min_dt),
+                            "must not exceed Maximum time step (" +
+                              format_number(pf.max_dt) + ")");
         if (pf.free_energy == "double well")
           {
             if (pf.korteweg_mobility)

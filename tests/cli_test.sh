@@ -70,6 +70,8 @@ expect_error "angle with double well" "Contact angle = 60: not available at Mode
   --set "Mechanics/Contact angle=60" "$src/prm/verification/pfhub_bm1b.prm"
 expect_error "bdf2 with moving plates" "Scheme = bdf2" \
   --set "Phase field/Time stepping/Scheme=bdf2" "$src/prm/forced_rupture.prm"
+expect_error "minimum above maximum step" "Minimum time step = 2: must not exceed Maximum time step" \
+  --set "Phase field/Time stepping/Minimum time step=2" --set "Phase field/Time stepping/Maximum time step=1" "$src/prm/verification/static_bridge.prm"
 expect_error "explicit euler with moving plates" "Scheme = explicit euler" \
   --set "Phase field/Time stepping/Scheme=explicit euler" "$src/prm/forced_rupture.prm"
 expect_error "stabilised linear with the obstacle" "Scheme = stabilised linear: not with Free energy = tissue obstacle" \
@@ -119,7 +121,7 @@ if [ "$rc" -eq 1 ] && grep -q "Newton failed" stderr &&
    [ -s out/summary.json ] && [ -s out/solution_0000.pvtu ] &&
    grep -q '"failure"' out/solver_statistics.json &&
    grep -q '"status": "failed"' out/summary.json &&
-   grep -q '"failure_reason": "Newton failed' out/summary.json; then
+   grep -q '"failure_reason": ".*Newton failed' out/summary.json; then
   echo "ok   [failed run keeps its outputs]: $(cat stderr)"
 else
   echo "FAIL [failed run keeps its outputs]: exit $rc, $(cat stderr)"; fail=1

@@ -165,7 +165,12 @@ namespace livebridge
                         Patterns::Double(1e-14, 1e6));
       prm.add_parameter("Minimum time step",
                         min_dt,
-                        "[h] The run fails if a step must be cut below this.",
+                        "[h] The run fails if a step must be cut below this "
+                        "(Newton failure); a step of this size is accepted "
+                        "whatever its error estimate and energy change, and "
+                        "the error control never proposes less. Initial = "
+                        "Minimum = Maximum time step: fixed steps. At most "
+                        "Maximum time step.",
                         Patterns::Double(1e-16, 1e6));
       prm.add_parameter("Maximum time step",
                         max_dt,

@@ -86,7 +86,9 @@ namespace livebridge
       const bool clipped = step < std::min(dt, max_dt) * (1 - 1e-12);
       dt                 = clipped ? (factor >= 1 ? dt : step * factor)
                                    : step * std::max(0.2, factor);
-      dt                 = std::min(dt, max_dt);
+      // never below Minimum time step (a step of that size is accepted
+      // whatever its error): Minimum = Maximum time step gives fixed steps
+      dt = std::min(std::max(dt, min_dt), max_dt);
     }
 
     template <int dim>
