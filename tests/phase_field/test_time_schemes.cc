@@ -11,7 +11,12 @@
 
 #include <gtest/gtest.h>
 
+#include "pf_test_tools.h"
+
 #include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -187,4 +192,52 @@ TEST(TimeSchemes, ExplicitEulerFailsCleanlyAndStableSchemesDoNot)
       EXPECT_LT(largest_rise, 1e-12 * std::abs(run.energies.front()));
       EXPECT_LT(run.energies.back(), run.energies.front());
     }
+}
+
+// Initial = Minimum = Maximum time step: every step has that size whatever
+// the error estimate says (PFHub 1b at Q1 on 16 x 16 cells, where the error
+// control alone would cut the step), and explicit Euler beyond its limit
+// ends the run with status "failed" and a reason instead of cutting dt.
+TEST(TimeSchemes, FixedStepsStayFixed)
+{
+  const std::vector<std::string> coarse = {"Phase field/Degree=1",
+                                           "Phase field/Linear solver=direct",
+                                           "Mesh/Min level=3",
+                                           "Mesh/Max level=3",
+                                           "Phase field/Time stepping/"
+                                           "Tolerance=1e-6",
+                                           "Time/End time=10",
+                                           "Output/Interval=2"};
+  const auto fixed = [&](const std::string &scheme, const double dt) {
+    auto sets = coarse;
+    for (const char *name : {"Initial", "Minimum", "Maximum"})
+      sets.push_back("Phase field/Time stepping/" + std::string(name) +
+                     " time step=" + std::to_string(dt));
+    sets.push_back("Phase field/Time stepping/Scheme=" + scheme);
+    return sets;
+  };
+  const auto implicit = pf_test::run_scene("pfhub_bm1b.prm",
+                                           fixed("implicit", 0.5),
+                                           "fixed_steps_implicit");
+  EXPECT_EQ(implicit.result.steps, 20);
+  EXPECT_TRUE(implicit.result.failure_reason.empty());
+  for (std::size_t k = 1; k < implicit.records.size(); ++k)
+    ASSERT_TRUE(implicit.records[k].dt_h &&
+                std::abs(*implicit.records[k].dt_h - 0.5) < 1e-12)
+      << "row " << k;
+  // 16 x 16 cells: explicit Euler's limit is about 1.4 (docs/numerics.md)
+  // (an instability from round-off needs many steps to show: 200 of them)
+  auto explicit_sets = fixed("explicit euler", 5.0);
+  explicit_sets.push_back("Time/End time=1000");
+  explicit_sets.push_back("Output/Interval=100");
+  EXPECT_THROW(pf_test::run_scene("pfhub_bm1b.prm",
+                                  explicit_sets,
+                                  "fixed_steps_explicit"),
+               std::runtime_error);
+  std::ifstream     summary("output/fixed_steps_explicit/summary.json");
+  std::stringstream text;
+  text << summary.rdbuf();
+  EXPECT_NE(text.str().find("\"status\": \"failed\""), std::string::npos)
+    << text.str();
+  EXPECT_NE(text.str().find("diverged"), std::string::npos) << text.str();
 }
