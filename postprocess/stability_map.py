@@ -13,11 +13,14 @@ needs steps to show), and classifies every run:
                          inaccurate)
   energy rises           completed, but F rose at some step of the run by
                          more than 1e-10 |F(0)| (solver_statistics.json)
-  solver fails           exit 1 (at any time of the run): Newton did not converge or the linear solver
-                         failed (summary.json: status, failure_reason)
-  blows up               exit 1: the Newton update diverged or became NaN
+  solver fails           exit 1 (at any time of the run): Newton did not
+                         converge or diverged, or the linear solver failed
+                         (summary.json: status, failure_reason)
+  blows up               exit 1: explicit Euler's update diverged, or NaN
 
-F_ref(T) is the bdf2 run at the smallest dt on the same mesh (so the error
+The dotted line on the implicit panels is dt = 4 kappa / (M f''_min^2),
+below which a backward Euler step minimises a convex functional (PFHub 1b:
+f''_min = -0.8 at c = 0.5). F_ref(T) is the bdf2 run at the smallest dt on the same mesh (so the error
 is the time-discretisation error alone). A failed run is a cell of the map,
 never a stop of the script. For explicit Euler the measured limit (the
 largest dt that completed without a rising energy) is set against the
@@ -57,7 +60,7 @@ SCENES = {
         meshes=[("8x8", 25.0, ["Mesh/Min level=2", "Mesh/Max level=2"]),
                 ("16x16", 12.5, ["Mesh/Min level=3", "Mesh/Max level=3"]),
                 ("32x32", 6.25, ["Mesh/Min level=4", "Mesh/Max level=4"])],
-        M=5.0, kappa=2.0, fpp=2 * 5.0 * 0.4 ** 2),
+        M=5.0, kappa=2.0, fpp=2 * 5.0 * 0.4 ** 2, fpp_min=-0.8),
     # a 60-degree cap of the quartic tissue energy relaxing to 90 degrees
     # (eps = 4 um, Q1, the mesh refined at the initial interface and then
     # fixed), meshes by cells across 2 eps
@@ -142,7 +145,11 @@ def run_one(exe, scene, mesh, scheme, dt, out_dir):
 def classify(row, F_ref, threshold):
     if row["status"] != "completed":
         reason = row["reason"].lower()
-        if "diverged" in reason or "nan" in reason or "inf" in reason:
+        # explicit Euler's phi^{n+1} is a mass solve, so its divergence is
+        # the solution's; an implicit scheme's diverging Newton iteration
+        # is a solver failure unless the numbers themselves broke down
+        if " nan" in reason or "inf " in reason or (
+                row["scheme"] == "explicit euler" and "diverged" in reason):
             return "blows up"
         return "solver fails"
     if row["max_energy_rise"] > 1e-10:
@@ -150,6 +157,28 @@ def classify(row, F_ref, threshold):
     error = abs(row["FT"] - F_ref) / abs(F_ref - row["F0"])
     row["error"] = error
     return "accurate" if error < threshold else "inaccurate"
+
+
+def read_rows(path):
+    """The runs of a CSV written by this script, numbers as floats."""
+    rows = []
+    with open(path, encoding="utf-8") as f:
+        for r in csv.DictReader(f):
+            for key in ("h", "dt", "error", "max_energy_rise", "F0", "FT",
+                        "wall_s"):
+                r[key] = float(r[key]) if r[key] not in ("", None) else \
+                    math.nan
+            r["steps"] = int(float(r["steps"] or 0))
+            rows.append(r)
+    return rows
+
+
+def convexity_limit(scene):
+    """dt below which the backward Euler step minimises a convex functional
+    (unique solution): 4 kappa / (M f''_min^2)."""
+    if not scene.get("fpp_min"):
+        return None
+    return 4 * scene["kappa"] / (scene["M"] * scene["fpp_min"] ** 2)
 
 
 def explicit_limit(scene, h):
@@ -176,6 +205,9 @@ def plot(scene, rows, path):
             ax.scatter(r["dt"], meshes.index(r["mesh"]), s=90, marker="s",
                        color=COLOURS[r["class"]], edgecolor="k",
                        linewidth=0.4)
+        convex = convexity_limit(scene)
+        if convex and scheme in ("implicit", "bdf2"):
+            ax.axvline(convex, color="k", ls=":", lw=1)
         if scheme == "explicit euler":
             for k, m in enumerate(scene["meshes"]):
                 limit = explicit_limit(scene, m[1])
@@ -207,8 +239,11 @@ def main():
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--exe", default=None)
     parser.add_argument("--scheme", action="append", choices=SCHEMES)
+    parser.add_argument("--from-csv", action="store_true",
+                        help="classify and draw the runs of DIR/<scene>.csv "
+                        "again instead of running livebridge")
     args = parser.parse_args()
-    exe = lio.find_livebridge(args.exe)
+    exe = None if args.from_csv else lio.find_livebridge(args.exe)
     schemes = args.scheme or SCHEMES
     os.makedirs(os.path.join(args.out, "runs"), exist_ok=True)
     for key in args.scene or ["pfhub_1b"]:
@@ -217,10 +252,16 @@ def main():
         dts = time_steps(scene["T"], smallest)
         jobs = [(mesh, scheme, dt) for mesh in scene["meshes"]
                 for scheme in schemes for dt in dts]
-        with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
-            rows = list(pool.map(
-                lambda j: run_one(exe, scene, j[0], j[1], j[2], args.out),
-                jobs))
+        if args.from_csv:
+            rows = read_rows(os.path.join(args.out, key + ".csv"))
+            dts = sorted({r["dt"] for r in rows}, reverse=True)
+            schemes = [x for x in SCHEMES if any(r["scheme"] == x
+                                                 for r in rows)]
+        else:
+            with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
+                rows = list(pool.map(
+                    lambda j: run_one(exe, scene, j[0], j[1], j[2], args.out),
+                    jobs))
         for mesh in scene["meshes"]:
             ref = [r for r in rows if r["mesh"] == mesh[0] and
                    r["scheme"] == "bdf2" and r["dt"] == min(dts)]
