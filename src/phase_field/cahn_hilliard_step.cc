@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -27,6 +28,56 @@ namespace livebridge
   namespace phase_field
   {
     using namespace dealii;
+
+    namespace
+    {
+      /**
+       * The curvatures of f and f_w in phi^{n+1} as a step treats them (the
+       * Jacobian's and the block preconditioner's coefficients), and the
+       * stabilisers S of the wetting and the bulk term (convex splitting:
+       * f_w + S psi^2/2 implicit, -S psi^2/2 explicit; linearised:
+       * f'(phi^n) + S_bulk (phi^{n+1} - phi^n), likewise f_w').
+       */
+      struct TreatedCurvature
+      {
+        TreatedCurvature(const FreeEnergy     &energy,
+                         const EnergyTreatment treatment,
+                         const double          friction)
+            : energy(energy)
+            , treatment(treatment)
+            , wall_stabiliser(treatment == EnergyTreatment::convex_splitting
+                                ? energy.wall_stabiliser()
+                              : treatment == EnergyTreatment::linearised
+                                ? energy.linear_wall_stabiliser()
+                                : 0.0)
+            , bulk_stabiliser(treatment == EnergyTreatment::linearised
+                                ? energy.bulk_stabiliser()
+                                : 0.0)
+            , friction(friction)
+        {
+        }
+        double
+        bulk(const double phi) const
+        {
+          return treatment == EnergyTreatment::convex_splitting
+                   ? energy.convex_second(phi)
+                 : treatment == EnergyTreatment::linearised
+                   ? bulk_stabiliser
+                   : energy.bulk_second(phi);
+        }
+        double
+        wall(const double phi) const
+        {
+          return (treatment == EnergyTreatment::linearised
+                    ? 0.0
+                    : energy.wall_second(phi)) +
+                 wall_stabiliser + friction;
+        }
+        const FreeEnergy     &energy;
+        const EnergyTreatment treatment;
+        const double          wall_stabiliser, bulk_stabiliser, friction;
+      };
+    } // namespace
 
     template <int dim>
     void
@@ -40,15 +91,15 @@ namespace livebridge
       const bool split = energy_treatment == EnergyTreatment::convex_splitting;
       const bool linearised  = energy_treatment == EnergyTreatment::linearised;
       const bool lagged_flux = explicit_flux;
-      // convex splitting: f_w + S psi^2/2 implicit, -S psi^2/2 explicit;
-      // linearised: f_w'(phi^n) + S (phi^{n+1} - phi^n), likewise f'
-      const double S        = split        ? e.wall_stabiliser()
-                              : linearised ? e.linear_wall_stabiliser()
-                                           : 0.0;
-      const double S_bulk   = linearised ? e.bulk_stabiliser() : 0.0;
-      const double friction = settings.contact_line_mobility > 0
-                                ? 1.0 / (settings.contact_line_mobility * dt)
-                                : 0.0;
+      const TreatedCurvature curvature(
+        e,
+        energy_treatment,
+        settings.contact_line_mobility > 0
+          ? 1.0 / (settings.contact_line_mobility * dt)
+          : 0.0);
+      const double S        = curvature.wall_stabiliser;
+      const double S_bulk   = curvature.bulk_stabiliser;
+      const double friction = curvature.friction;
 
       const QGauss<dim - 1>                face_quadrature(fe.degree + 2);
       FEValues<dim>                        fe_values(fe,
@@ -123,9 +174,7 @@ namespace livebridge
                                         ? e.bulk_derivative(phi_old[q]) +
                                             S_bulk * (phi[q] - phi_old[q])
                                         : e.bulk_derivative(phi[q]);
-                const double f2     = split        ? e.convex_second(phi[q])
-                                      : linearised ? S_bulk
-                                                   : e.bulk_second(phi[q]);
+                const double f2     = curvature.bulk(phi[q]);
                 // mobility lagged in phi (linear in mu^{n+1}, energy stable)
                 const double M =
                   M_of.at_fraction(e.tissue_fraction(phi_old[q]));
@@ -204,9 +253,7 @@ namespace livebridge
                           e.wall_derivative(linearised ? fphi_old[q]
                                                        : fphi[q]) +
                           (S + friction) * (fphi[q] - fphi_old[q]);
-                        const double d_wall =
-                          (linearised ? 0.0 : e.wall_second(fphi[q])) + S +
-                          friction;
+                        const double d_wall = curvature.wall(fphi[q]);
                         for (unsigned int i = 0; i < n; ++i)
                           {
                             const double ci = fe_face[mu_x].value(i, q);
@@ -426,36 +473,24 @@ namespace livebridge
       if (block_preconditioner)
         {
           typename BlockPreconditioner<dim>::Coefficients k;
-          const FreeEnergy     &energy    = *settings.energy;
-          const EnergyTreatment treatment = energy_treatment;
-          const double S_bulk = treatment == EnergyTreatment::linearised
-                                  ? energy.bulk_stabiliser()
-                                  : 0.0;
-          k.a0                = time_derivative.a0;
-          k.mobility          = settings.mobility;
-          k.energy            = settings.energy;
-          k.bulk_curvature    = [&energy, treatment, S_bulk](const double phi) {
-            return treatment == EnergyTreatment::convex_splitting
-                        ? energy.convex_second(phi)
-                      : treatment == EnergyTreatment::linearised
-                        ? S_bulk
-                        : energy.bulk_second(phi);
-          };
-          const double friction =
+          const double                                    friction =
             settings.contact_line_mobility > 0
-              ? 1.0 / (settings.contact_line_mobility * dt)
-              : 0.0;
-          const bool   linearised = treatment == EnergyTreatment::linearised;
-          const double S = treatment == EnergyTreatment::convex_splitting
-                             ? energy.wall_stabiliser()
-                           : linearised ? energy.linear_wall_stabiliser()
-                                        : 0.0;
-          if (energy.has_wall_energy() || friction > 0)
-            k.wall_curvature =
-              [&energy, S, friction, linearised](const double phi) {
-                return (linearised ? 0.0 : energy.wall_second(phi)) + S +
-                       friction;
-              };
+                                                 ? 1.0 / (settings.contact_line_mobility * dt)
+                                                 : 0.0;
+          const auto curvature =
+            std::make_shared<const TreatedCurvature>(*settings.energy,
+                                                     energy_treatment,
+                                                     friction);
+          k.a0             = time_derivative.a0;
+          k.mobility       = settings.mobility;
+          k.energy         = settings.energy;
+          k.bulk_curvature = [curvature](const double phi) {
+            return curvature->bulk(phi);
+          };
+          if (settings.energy->has_wall_energy() || friction > 0)
+            k.wall_curvature = [curvature](const double phi) {
+              return curvature->wall(phi);
+            };
           block_preconditioner->update(k, old_solution);
         }
       const double scale = settings.energy->phase_scale();
