@@ -99,6 +99,29 @@ namespace livebridge
                             "0) need Scheme = implicit, convex splitting or "
                             "stabilised linear (the ALE mass term is first "
                             "order)");
+        if (pf.scheme == "ida")
+          {
+            const auto ida_needs = [&](const std::string &what) {
+              throw_input_error(parameters.source(),
+                                "Phase field/Time stepping/Scheme",
+                                pf.scheme,
+                                "SUNDIALS IDA integrates a fixed mesh of a "
+                                "closed system with a smooth free energy: " +
+                                  what);
+            };
+            if (pf.free_energy == "tissue obstacle")
+              ida_needs("not with Free energy = tissue obstacle (a "
+                        "variational inequality); use double well or tissue");
+            if (pf.refinement_interval > 0)
+              ida_needs("set Mesh/Refinement interval = 0");
+            if (parameters.biology.growth)
+              ida_needs("set Biology/Growth = false");
+            if (parameters.film.active)
+              ida_needs("set Film/Active = false");
+            if (parameters.model.flow == "darcy" && parameters.flow.korteweg)
+              ida_needs("not with the Korteweg-driven Darcy flow (Model/Flow "
+                        "= darcy with Flow/Korteweg = true)");
+          }
         if (pf.scheme == "stabilised linear" &&
             pf.free_energy == "tissue obstacle")
           throw_input_error(parameters.source(),

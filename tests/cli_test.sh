@@ -76,6 +76,12 @@ expect_error "explicit euler with moving plates" "Scheme = explicit euler" \
   --set "Phase field/Time stepping/Scheme=explicit euler" "$src/prm/forced_rupture.prm"
 expect_error "stabilised linear with the obstacle" "Scheme = stabilised linear: not with Free energy = tissue obstacle" \
   --set "Phase field/Time stepping/Scheme=stabilised linear" "$src/prm/verification/static_bridge.prm"
+expect_error "ida with the obstacle" "Scheme = ida: SUNDIALS IDA integrates a fixed mesh of a closed system with a smooth free energy: not with Free energy = tissue obstacle" \
+  --set "Phase field/Time stepping/Scheme=ida" "$src/prm/verification/static_bridge.prm"
+expect_error "ida with mesh adaptation" "Scheme = ida: SUNDIALS IDA integrates a fixed mesh of a closed system with a smooth free energy: set Mesh/Refinement interval = 0" \
+  --set "Phase field/Time stepping/Scheme=ida" "$src/prm/verification/pfhub_bm1b_reference.prm"
+expect_error "ida with growth" "Scheme = ida" \
+  --set "Phase field/Time stepping/Scheme=ida" "$src/prm/small_bridge.prm"
 
 # And good input works and writes the contract's files.
 rm -rf out

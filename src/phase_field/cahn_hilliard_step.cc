@@ -81,9 +81,11 @@ namespace livebridge
 
     template <int dim>
     void
-    CahnHilliard<dim>::assemble_newton_system(const double dt)
+    CahnHilliard<dim>::assemble_newton_system(const double dt,
+                                              const bool   with_matrix)
     {
-      system_matrix           = 0;
+      if (with_matrix)
+        system_matrix = 0;
       system_rhs              = 0;
       const FreeEnergy &e     = *settings.energy;
       const Mobility   &M_of  = settings.mobility;
@@ -176,8 +178,9 @@ namespace livebridge
                                         : e.bulk_derivative(phi[q]);
                 const double f2     = curvature.bulk(phi[q]);
                 // mobility lagged in phi (linear in mu^{n+1}, energy stable)
-                const double M =
-                  M_of.at_fraction(e.tissue_fraction(phi_old[q]));
+                // (the DAE of an external integrator: at phi^{n+1})
+                const double M = M_of.at_fraction(
+                  e.tissue_fraction(dae_mode ? phi[q] : phi_old[q]));
                 // explicit Euler: flux and advection at t_n
                 const Tensor<1, dim> flux =
                   M * (lagged_flux ? grad_mu_old[q] : grad_mu[q]);
@@ -211,6 +214,8 @@ namespace livebridge
                     // phi rows: (a0 vj vi - vj v.gvi) + M gcj.gvi;
                     // mu rows: cj ci - f2 vj ci - kappa gvj.gci; each sum
                     // runs over the shapes of the component it involves
+                    if (!with_matrix)
+                      continue;
                     if (component[i] == 0)
                       {
                         const double phi_coefficient =
@@ -260,17 +265,24 @@ namespace livebridge
                             if (ci == 0)
                               continue;
                             cell_rhs(i) += r_wall * ci * w;
-                            for (unsigned int j = 0; j < n; ++j)
-                              cell_matrix(i, j) -=
-                                d_wall * fe_face[phi_x].value(j, q) * ci * w;
+                            if (with_matrix)
+                              for (unsigned int j = 0; j < n; ++j)
+                                cell_matrix(i, j) -=
+                                  d_wall * fe_face[phi_x].value(j, q) * ci * w;
                           }
                       }
                   }
             cell->get_dof_indices(dofs);
-            constraints.distribute_local_to_global(
-              cell_matrix, cell_rhs, dofs, system_matrix, system_rhs);
+            if (with_matrix)
+              constraints.distribute_local_to_global(
+                cell_matrix, cell_rhs, dofs, system_matrix, system_rhs);
+            else
+              constraints.distribute_local_to_global(cell_rhs,
+                                                     dofs,
+                                                     system_rhs);
           }
-      system_matrix.compress(VectorOperation::add);
+      if (with_matrix)
+        system_matrix.compress(VectorOperation::add);
       system_rhs.compress(VectorOperation::add);
     }
 
@@ -427,6 +439,33 @@ namespace livebridge
     }
 
     template <int dim>
+    void
+    CahnHilliard<dim>::update_block_preconditioner(const double dt)
+    {
+      if (!block_preconditioner)
+        return;
+      typename BlockPreconditioner<dim>::Coefficients k;
+      const double friction = settings.contact_line_mobility > 0
+                                ? 1.0 / (settings.contact_line_mobility * dt)
+                                : 0.0;
+      const auto   curvature =
+        std::make_shared<const TreatedCurvature>(*settings.energy,
+                                                 energy_treatment,
+                                                 friction);
+      k.a0             = time_derivative.a0;
+      k.mobility       = settings.mobility;
+      k.energy         = settings.energy;
+      k.bulk_curvature = [curvature](const double phi) {
+        return curvature->bulk(phi);
+      };
+      if (settings.energy->has_wall_energy() || friction > 0)
+        k.wall_curvature = [curvature](const double phi) {
+          return curvature->wall(phi);
+        };
+      block_preconditioner->update(k, old_solution);
+    }
+
+    template <int dim>
     StepInfo
     CahnHilliard<dim>::step(const double dt)
     {
@@ -470,29 +509,7 @@ namespace livebridge
           u.add(dt / e.dt1, du);
           solution = u;
         }
-      if (block_preconditioner)
-        {
-          typename BlockPreconditioner<dim>::Coefficients k;
-          const double                                    friction =
-            settings.contact_line_mobility > 0
-                                                 ? 1.0 / (settings.contact_line_mobility * dt)
-                                                 : 0.0;
-          const auto curvature =
-            std::make_shared<const TreatedCurvature>(*settings.energy,
-                                                     energy_treatment,
-                                                     friction);
-          k.a0             = time_derivative.a0;
-          k.mobility       = settings.mobility;
-          k.energy         = settings.energy;
-          k.bulk_curvature = [curvature](const double phi) {
-            return curvature->bulk(phi);
-          };
-          if (settings.energy->has_wall_energy() || friction > 0)
-            k.wall_curvature = [curvature](const double phi) {
-              return curvature->wall(phi);
-            };
-          block_preconditioner->update(k, old_solution);
-        }
+      update_block_preconditioner(dt);
       const double scale = settings.energy->phase_scale();
       // owned DoFs of phi, for the update norm
       const std::vector<bool> &is_phi  = owned_dof_is_phi;

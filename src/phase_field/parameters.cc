@@ -157,7 +157,12 @@ namespace livebridge
         "below dt ~ h^4/(M kappa). 'stabilised linear': backward Euler with "
         "f'(phi^n) + S (phi^{n+1} - phi^n), S half the largest |f''| on the "
         "wells' interval (likewise the wetting term): one linear solve per "
-        "step, energy stable. See docs/numerics.md.",
+        "step, energy stable. 'ida': SUNDIALS IDA, variable-order (1-5) BDF "
+        "on the (phi, mu) DAE of 'implicit' with its own error control "
+        "(relative tolerance Tolerance, absolute Tolerance x (c_beta - "
+        "c_alpha) on phi) and Newton iteration; fixed meshes (Mesh/"
+        "Refinement interval = 0) of closed systems with a smooth free "
+        "energy only. See docs/numerics.md.",
         Patterns::Selection(selection(time_scheme_names())));
       prm.add_parameter("Initial time step",
                         initial_dt,

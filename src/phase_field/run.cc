@@ -8,6 +8,7 @@
 #include <livebridge/input_error.h>
 #include <livebridge/level_check.h>
 #include <livebridge/living_bridge.h>
+#include <livebridge/phase_field/ida_stepper.h>
 #include <livebridge/phase_field/initial_shape.h>
 #include <livebridge/phase_field/run.h>
 #include <livebridge/phase_field/run_output.h>
@@ -17,6 +18,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 
 namespace livebridge
 {
@@ -135,7 +137,13 @@ namespace livebridge
         };
         hooks.accept = [&]() { bridge.accept_step(); };
         hooks.reject = [&]() { bridge.reject_step(); };
-        TimeStepper<dim> stepper(pf, ch, *scheme, hooks);
+        std::unique_ptr<Stepper> stepper_owner;
+        if (scheme->external_integrator())
+          stepper_owner = std::make_unique<IdaStepper<dim>>(pf, ch);
+        else
+          stepper_owner =
+            std::make_unique<TimeStepper<dim>>(pf, ch, *scheme, hooks);
+        Stepper &stepper = *stepper_owner;
 
         Outcome out;
         out.max_level      = settings.max_level;

@@ -137,7 +137,8 @@ namespace livebridge
               "convex splitting",
               "bdf2",
               "explicit euler",
-              "stabilised linear"};
+              "stabilised linear",
+              "ida"};
     }
 
     std::unique_ptr<TimeScheme>
@@ -153,6 +154,8 @@ namespace livebridge
         return std::make_unique<ExplicitEuler>();
       if (name == "stabilised linear")
         return std::make_unique<StabilisedLinear>();
+      if (name == "ida")
+        return std::make_unique<IdaScheme>();
       throw std::invalid_argument("unknown time scheme '" + name + "'");
     }
   } // namespace phase_field

@@ -7,6 +7,7 @@
 #include <deal.II/base/numbers.h>
 
 #include <livebridge/phase_field/cahn_hilliard.h>
+#include <livebridge/phase_field/ida_stepper.h>
 #include <livebridge/phase_field/time_scheme.h>
 
 #include <gtest/gtest.h>
@@ -240,4 +241,49 @@ TEST(TimeSchemes, FixedStepsStayFixed)
   EXPECT_NE(text.str().find("\"status\": \"failed\""), std::string::npos)
     << text.str();
   EXPECT_NE(text.str().find("diverged"), std::string::npos) << text.str();
+}
+
+// SUNDIALS IDA on the same evolution: its error against the semi-discrete
+// solution falls as its tolerance falls, the phi equation keeps int phi,
+// and at its tightest tolerance its variable order beats fixed-step BDF2
+// with as many steps.
+TEST(TimeSchemes, IdaConvergesWithItsTolerance)
+{
+  std::vector<double> errors;
+  unsigned long long  steps = 0;
+  for (const double tolerance : {1e-3, 1e-5, 1e-7})
+    {
+      CahnHilliard<2> ch(MPI_COMM_WORLD, settings());
+      ch.make_mesh();
+      ch.set_initial_condition(Initial());
+      const double                                  volume = ch.volume();
+      livebridge::phase_field::PhaseFieldParameters p;
+      p.tolerance  = tolerance;
+      p.initial_dt = 1e-5;
+      p.min_dt     = 1e-14;
+      p.max_newton = 10;
+      livebridge::phase_field::IdaStepper<2> ida(p, ch);
+      // two stops, so the restart from the consistent state is exercised
+      ASSERT_NO_THROW(ida.advance(0, t_end / 2));
+      ASSERT_NO_THROW(ida.advance(t_end / 2, t_end / 2));
+      CahnHilliard<2>::Vector solution(
+        ch.get_dof_handler().locally_owned_dofs(), MPI_COMM_WORLD);
+      solution = ch.current_solution();
+      errors.push_back(distance(solution, reference()));
+      EXPECT_NEAR(ch.volume(), volume, 1e-12 * std::abs(volume));
+      steps = ida.statistics().steps;
+      EXPECT_GT(steps, 0u);
+      std::cout << "ida, tolerance " << tolerance << ": error " << errors.back()
+                << ", " << ida.statistics().steps << " steps, "
+                << ida.statistics().newton_iterations << " Newton iterations"
+                << std::endl;
+    }
+  EXPECT_LT(errors[1], errors[0] / 10);
+  EXPECT_LT(errors[2], errors[1] / 10);
+  const SchemeRun bdf2 = evolve("bdf2", steps, t_end);
+  ASSERT_TRUE(bdf2.completed) << bdf2.failure;
+  const double bdf2_error = distance(bdf2.solution, reference());
+  std::cout << "bdf2 with " << steps << " steps: error " << bdf2_error
+            << std::endl;
+  EXPECT_LT(errors[2], bdf2_error);
 }

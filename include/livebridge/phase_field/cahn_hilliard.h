@@ -290,11 +290,44 @@ namespace livebridge
         return mpi_communicator;
       }
 
+      /**
+       * @name The DAE of the implicit scheme, for an external integrator
+       * (SUNDIALS IDA, IdaStepper): F(t, y, y') = 0 with y = (phi, mu), the
+       * phi rows phi' - div(M grad mu) and the mu rows mu - f' + kappa Lap phi
+       * with the plates' wetting and friction terms, on the current mesh.
+       * Vectors are owned (not ghosted).
+       */
+      /** A zero vector of the owned layout. */
+      Vector
+      owned_vector() const;
+      /** The owned DoFs of phi (the differential components). */
+      dealii::IndexSet
+      differential_components() const;
+      /** F(y, y') into @p residual. */
+      void
+      dae_residual(const Vector &y, const Vector &y_dot, Vector &residual);
+      /** Assemble dF/dy + alpha dF/dy' at (y, y'). */
+      void
+      dae_setup_jacobian(const Vector &y, const Vector &y_dot, double alpha);
+      /** Solve the last assembled Jacobian for @p rhs; returns the linear
+       *  iterations (1 for a direct solve). */
+      unsigned int
+      dae_solve_jacobian(const Vector &rhs, Vector &dst);
+      /** Make @p y the current and @p y_old the old state (after an
+       *  external integrator advanced the core). */
+      void
+      set_state(const Vector &y, const Vector &y_old);
+
     private:
       void
       setup_dofs();
+      /** The Newton system of the current step (the residual only, into
+       *  system_rhs, without @p with_matrix). */
       void
-      assemble_newton_system(double dt);
+      assemble_newton_system(double dt, bool with_matrix = true);
+      /** The block preconditioner's coefficients for a step of size dt. */
+      void
+      update_block_preconditioner(double dt);
       /** Returns the number of linear iterations (1 for a direct solve). */
       unsigned int
       solve_linear(Vector &update);
@@ -332,6 +365,9 @@ namespace livebridge
       TimeDerivative  time_derivative;
       EnergyTreatment energy_treatment = EnergyTreatment::implicit;
       bool            explicit_flux    = false;
+      /** The DAE of an external integrator is being assembled: the
+       *  mobility at the new state instead of the old one. */
+      bool dae_mode = false;
       /** Direct solver kept between Newton iterations and steps: symbolic
        *  factorisation once per mesh (cahn_hilliard_step.cc). */
       struct DirectSolverCache;

@@ -99,6 +99,13 @@ namespace livebridge
       {
         return true;
       }
+      /** true: the scheme is an external integrator with its own step
+       *  control (IdaStepper), not a step of the in-house controller. */
+      virtual bool
+      external_integrator() const
+      {
+        return false;
+      }
       /** Coefficients of d phi/dt for a step of size @p dt now. */
       virtual TimeDerivative
       time_derivative(double dt) const;
@@ -206,6 +213,32 @@ namespace livebridge
       is_linear() const override
       {
         return true;
+      }
+    };
+
+    /**
+     * SUNDIALS IDA: variable-order (1-5), variable-step BDF on the (phi, mu)
+     * DAE of the implicit scheme, with its own error control and Newton
+     * iteration; IdaStepper runs it. Fixed meshes, closed systems and the
+     * smooth free energies only.
+     */
+    class IdaScheme : public ImplicitEuler
+    {
+    public:
+      std::string
+      name() const override
+      {
+        return "ida";
+      }
+      bool
+      external_integrator() const override
+      {
+        return true;
+      }
+      bool
+      supports_moving_plates() const override
+      {
+        return false;
       }
     };
 

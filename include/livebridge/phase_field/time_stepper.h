@@ -101,8 +101,31 @@ namespace livebridge
      * and (closed systems) on an energy rise, books the accepted step in the
      * scheme, and adapts the mesh every Refinement interval steps.
      */
+    /**
+     * What the run loop needs of a time integrator: accepted steps to the
+     * next stop, the last change (steady state) and the counters. The
+     * in-house schemes share TimeStepper; an external integrator (SUNDIALS
+     * IDA, IdaStepper) brings its own step control behind the same calls.
+     */
+    class Stepper
+    {
+    public:
+      virtual ~Stepper() = default;
+      /** Advance from @p t by at most @p to_stop; returns the time gone. */
+      virtual double
+      advance(double t, double to_stop) = 0;
+      /** max |phi - phi_before| of the last advance, scaled to the wells. */
+      virtual double
+      last_change() const = 0;
+      /** Is the integrator at its largest step (steady-state test)? */
+      virtual bool
+      at_maximum_step() const = 0;
+      virtual const StepStatistics &
+      statistics() const = 0;
+    };
+
     template <int dim>
-    class TimeStepper
+    class TimeStepper : public Stepper
     {
     public:
       TimeStepper(const PhaseFieldParameters &parameters,
@@ -114,20 +137,20 @@ namespace livebridge
        *  size. Throws std::runtime_error if Newton fails below Minimum time
        *  step. */
       double
-      advance(double t, double to_stop);
+      advance(double t, double to_stop) override;
 
       /** max |phi^{n+1} - phi^n| of the last accepted step, scaled to the
        *  wells. */
       double
-      last_change() const
+      last_change() const override
       {
         return change;
       }
       /** Did the last accepted step use the full Maximum time step? */
       bool
-      at_maximum_step() const;
+      at_maximum_step() const override;
       const StepStatistics &
-      statistics() const
+      statistics() const override
       {
         return stats;
       }

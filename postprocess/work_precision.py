@@ -1,0 +1,452 @@
+#!/usr/bin/python3
+"""Work-precision charts: the error of a set-up against its wall time.
+
+Every point is one run; every curve one family of set-ups that differ in a
+single resolution knob (the mesh, or the time tolerance) at a fixed scheme,
+degree and mesh kind. Scenes:
+
+  pfhub_1b       PFHub benchmark 1b to t = 1e3 (prm/verification/
+                 pfhub_bm1b.prm, np = 2); the error is |F(t) - F_ref(t)| at
+                 t = 1e2 and 1e3, F_ref from --reference (a run directory or a
+                 number per time). The FEniCSx peer
+                 (postprocess/peers/fenicsx_pfhub1b.py, P1 x P1, theta = 1/2,
+                 Newton + MUMPS, adaptive dt) is its own curve.
+  static_bridge  an axisymmetric bridge at R0 = 75 µm, C = 0.2, theta = 120
+                 deg (prm/verification/static_bridge.prm, np = 1) relaxed to
+                 equilibrium; the error is max(|R1/R1_YL - 1|, |r_c/r_c_YL - 1|)
+                 against the quasi-static level's Young-Laplace bridge of the
+                 volume the user set, 4/3 pi R0^3.
+  sessile_cap    a 120-degree cap of a 40 µm aggregate (prm/verification/
+                 sessile_drop.prm, np = 1); the error is |angle - 120 deg|, the
+                 angle of the spherical cap with the volume of {phi > 1/2} and
+                 its contact radius.
+
+The wall time is the run's elapsed time as this script measures it (the
+process from start to exit, output included). Time the charts on an idle
+machine: the script prints the load average before and after. A failed run
+is a point of the CSV with its status and reason, drawn as a cross on the top
+edge of the chart and counted in the legend; it never stops the script.
+
+  work_precision.py --scene pfhub_1b|static_bridge|sessile_cap
+      [--out DIR] [--reference RUN_DIR | --reference "1e2=129.84,1e3=74.25"]
+      [--family NAME]... [--from-csv]
+
+Writes DIR/work_precision_<scene>.csv and .png and prints a table.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import livebridge_io as lio  # noqa: E402
+import sharp_interface_study as sis  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+PEER = os.path.join(ROOT, "postprocess", "peers", "fenicsx_pfhub1b.py")
+
+
+def levels(n):
+    """--sets of a uniform mesh of 2^n x 2^n cells on the PFHub square."""
+    return ["Mesh/Min level=%d" % n, "Mesh/Max level=%d" % n,
+            "Mesh/Refinement interval=0"]
+
+
+def tol(value):
+    return ["Phase field/Time stepping/Tolerance=%g" % value]
+
+
+def scheme(name):
+    return ["Phase field/Time stepping/Scheme=" + name]
+
+
+def degree(p):
+    return ["Phase field/Degree=%d" % p]
+
+
+#: scene -> families: name -> list of (point label, --sets); a family whose
+#: name starts with "FEniCSx" is run by the peer script with the sets as its
+#: command-line options.
+PFHUB_TIMES = (100.0, 1000.0)
+SCENES = {
+    "pfhub_1b": dict(
+        prm="prm/verification/pfhub_bm1b.prm", np=2,
+        common=["Time/End time=1000", "Output/Interval=100"],
+        families={
+            "bdf2 Q3 uniform, Tol 1e-3": [
+                ("16x16", levels(3) + tol(1e-3)),
+                ("32x32", levels(4) + tol(1e-3))],
+            "bdf2 Q3 32x32, Tol 1e-2 ... 1e-4": [
+                ("Tol 1e-2", levels(4) + tol(1e-2)),
+                ("Tol 3e-3", levels(4) + tol(3e-3)),
+                ("Tol 1e-4", levels(4) + tol(1e-4))],
+            "bdf2 Q2 uniform, Tol 1e-3": [
+                ("32x32", degree(2) + levels(4) + tol(1e-3)),
+                ("64x64", degree(2) + levels(5) + tol(1e-3))],
+            "bdf2 Q2 adaptive 16x16-64x64, Tol 1e-3": [
+                ("64x64", degree(2) + tol(1e-3) + [
+                    "Mesh/Min level=3", "Mesh/Max level=5",
+                    "Mesh/Refinement interval=5"])],
+            "bdf2 Q1 uniform, Tol 1e-3": [
+                ("64x64", degree(1) + levels(5) + tol(1e-3)),
+                ("128x128", degree(1) + levels(6) + tol(1e-3))],
+            "implicit Q3 32x32, Tol 1e-2, 1e-3": [
+                ("Tol 1e-2", scheme("implicit") + levels(4) + tol(1e-2)),
+                ("Tol 1e-3", scheme("implicit") + levels(4) + tol(1e-3))],
+            "ida Q3 32x32, Tol 1e-3 ... 1e-6": [
+                ("Tol 1e-3", scheme("ida") + levels(4) + tol(1e-3)),
+                ("Tol 1e-4", scheme("ida") + levels(4) + tol(1e-4)),
+                ("Tol 1e-5", scheme("ida") + levels(4) + tol(1e-5)),
+                ("Tol 1e-6", scheme("ida") + levels(4) + tol(1e-6))],
+            "ida Q2 64x64, Tol 1e-5": [
+                ("64x64", scheme("ida") + degree(2) + levels(5) + tol(1e-5))],
+            "FEniCSx P1 triangles, Tol 1e-3": [
+                ("100x100", ["--cells", "100", "--tolerance", "1e-3"]),
+                ("200x200", ["--cells", "200", "--tolerance", "1e-3"])],
+            "FEniCSx P1 200x200, Tol 1e-2, 1e-4": [
+                ("Tol 1e-2", ["--cells", "200", "--tolerance", "1e-2"]),
+                ("Tol 1e-4", ["--cells", "200", "--tolerance", "1e-4"])],
+        }),
+    "static_bridge": dict(
+        prm="prm/verification/static_bridge.prm", np=1, common=[],
+        case=(75, 0.2, 120),
+        families={
+            "obstacle Q2, 4 cells/2eps": [
+                ("eps 8", ["Phase field/Interface width=8"]),
+                ("eps 4", ["Phase field/Interface width=4"]),
+                ("eps 2", ["Phase field/Interface width=2"])],
+            "obstacle Q1, 4 cells/2eps": [
+                ("eps 8", degree(1) + ["Phase field/Interface width=8"]),
+                ("eps 4", degree(1) + ["Phase field/Interface width=4"]),
+                ("eps 2", degree(1) + ["Phase field/Interface width=2"])],
+            "obstacle Q2, eps 4, cells/2eps": [
+                ("2 cells", ["Mesh/Cells per interface=2"]),
+                ("8 cells", ["Mesh/Cells per interface=8"])],
+            "quartic Q2, 4 cells/2eps": [
+                ("eps 8", ["Phase field/Free energy=tissue",
+                           "Phase field/Interface width=8"]),
+                ("eps 4", ["Phase field/Free energy=tissue",
+                           "Phase field/Interface width=4"]),
+                ("eps 2", ["Phase field/Free energy=tissue",
+                           "Phase field/Interface width=2"])],
+        }),
+    "sessile_cap": dict(
+        prm="prm/verification/sessile_drop.prm", np=1, common=[],
+        angle=120.0,
+        families={
+            "obstacle Q2, 4 cells/2eps": [
+                ("eps 6", ["Phase field/Interface width=6"]),
+                ("eps 3", ["Phase field/Interface width=3"]),
+                ("eps 1.5", ["Phase field/Interface width=1.5"])],
+            "obstacle Q1, 4 cells/2eps": [
+                ("eps 6", degree(1) + ["Phase field/Interface width=6"]),
+                ("eps 3", degree(1) + ["Phase field/Interface width=3"]),
+                ("eps 1.5", degree(1) + ["Phase field/Interface width=1.5"])],
+            "quartic Q2, 4 cells/2eps": [
+                ("eps 6", ["Phase field/Free energy=tissue",
+                           "Phase field/Interface width=6"]),
+                ("eps 3", ["Phase field/Free energy=tissue",
+                             "Phase field/Interface width=3"]),
+                ("eps 1.5", ["Phase field/Free energy=tissue",
+                              "Phase field/Interface width=1.5"])],
+        }),
+}
+
+
+def load_average():
+    return "%.2f %.2f %.2f" % os.getloadavg()
+
+
+def run_dir(out, scene, family, label):
+    safe = "".join(ch if ch.isalnum() else "_" for ch in family + "_" + label)
+    return os.path.join(out, "runs", scene + "_" + safe)
+
+
+def run_peer(options, directory, np_):
+    """The FEniCSx peer; returns (wall_s, status, reason, energies)."""
+    command = (["mpirun", "-np", str(np_)] if np_ > 1 else []) + [
+        "/usr/bin/python3", PEER, "--end-time", "1000", "--interval", "100",
+        "--output", directory] + list(options)
+    env = dict(os.environ, **(lio.MPI_ENVIRONMENT if np_ > 1 else {}))
+    start = time.perf_counter()
+    with open(directory + ".log", "w") as log:
+        process = subprocess.run(command, stdout=log, stderr=subprocess.STDOUT,
+                                 env=env)
+    wall = time.perf_counter() - start
+    try:
+        with open(os.path.join(directory, "summary.json")) as f:
+            summary = json.load(f)
+    except (OSError, ValueError) as e:
+        return wall, "failed", "exit %d, %s" % (process.returncode, e), {}
+    energies = {float(t): F for t, F in summary["energy"].items()}
+    return wall, summary["status"], summary["failure_reason"], energies
+
+
+def run_livebridge(scene, sets, directory):
+    """One livebridge run; returns (wall_s, status, reason)."""
+    start = time.perf_counter()
+    reason = ""
+    try:
+        lio.run_livebridge(os.path.join(ROOT, scene["prm"]), directory,
+                           list(scene["common"]) + list(sets), np=scene["np"],
+                           log=directory + ".log", timeout=7200)
+    except lio.LivebridgeError as e:
+        reason = str(e)
+    wall = time.perf_counter() - start
+    try:
+        summary = lio.read_summary(directory)
+        status = summary.get("status") or ("failed" if reason else "completed")
+        reason = summary.get("failure_reason") or reason
+    except lio.RunFileError as e:
+        status, reason = "failed", reason or str(e)
+    return wall, status, reason
+
+
+def pfhub_energies(directory):
+    series = lio.read_timeseries(directory, required=("t_h", "energy"))
+    return {float(t): float(F) for t, F in zip(series["t_h"], series["energy"])}
+
+
+def parse_reference(text):
+    """--reference: a run directory (its F at PFHUB_TIMES) or "t=F,t=F"."""
+    if os.path.isdir(text):
+        energies = pfhub_energies(text)
+        missing = [t for t in PFHUB_TIMES if t not in energies]
+        if missing:
+            sys.exit("work_precision.py: --reference %s has no F at t = %s"
+                     % (text, missing))
+        return {t: energies[t] for t in PFHUB_TIMES}, text
+    try:
+        pairs = dict(item.split("=") for item in text.split(","))
+        return {float(t): float(F) for t, F in pairs.items()}, "given"
+    except ValueError:
+        sys.exit("work_precision.py: --reference must be a run directory or "
+                 "'1e2=F,1e3=F', not %r" % text)
+
+
+def run_point(name, scene, family, label, sets, out, reference):
+    directory = run_dir(out, name, family, label)
+    row = dict(scene=name, family=family, point=label, status="",
+               reason="", wall_s=math.nan, load_before=load_average())
+    if family.startswith("FEniCSx"):
+        wall, status, reason, energies = run_peer(sets, directory, scene["np"])
+    else:
+        wall, status, reason = run_livebridge(scene, sets, directory)
+        energies = None
+    row.update(wall_s=wall, status=status, reason=reason,
+               load_after=load_average())
+    if status != "completed":
+        return row
+    try:
+        if name == "pfhub_1b":
+            if energies is None:
+                energies = pfhub_energies(directory)
+            for t in PFHUB_TIMES:
+                F = energies.get(t, math.nan)
+                row["F_%g" % t] = F
+                row["error_%g" % t] = abs(F - reference[t])
+            row["error"] = row["error_%g" % PFHUB_TIMES[-1]]
+        elif name == "static_bridge":
+            row.update(measure_bridge(directory, scene["case"], out))
+        else:
+            row.update(measure_cap(directory, scene["angle"]))
+        stats = lio.read_solver_statistics(directory) \
+            if energies is None else {}
+        row["n_dofs"] = stats.get("n_dofs", "")
+        row["steps"] = stats.get("steps", "")
+    except (lio.RunFileError, KeyError, ValueError) as e:
+        row.update(status="failed", reason="unreadable output: %s" % e)
+    return row
+
+
+def young_laplace(case, out):
+    """R1 and r_c of the sharp-interface bridge of V0 = 4/3 pi R0^3."""
+    R0, C, theta = case
+    directory = os.path.join(out, "runs", "static_bridge_young_laplace")
+    lio.run_livebridge(
+        os.path.join(ROOT, "prm/verification/static_bridge.prm"), directory,
+        ["Geometry/Aggregate radius=%g" % R0,
+         "Geometry/Compression ratio=%g" % C,
+         "Mechanics/Contact angle=%g" % theta, "Model/Level=quasistatic",
+         "Time/End time=0"])
+    series = lio.read_timeseries(directory, required=("R1_um",))
+    return series["R1_um"][0], series["r_contact_top_um"][0]
+
+
+def measure_bridge(directory, case, out):
+    R1_yl, rc_yl = young_laplace(case, out)
+    row = sis.last_row(directory)
+    e1 = row["R1_um"] / R1_yl - 1
+    e2 = row["r_contact_top_um"] / rc_yl - 1
+    return dict(R1=row["R1_um"], r_c=row["r_contact_top_um"], R1_YL=R1_yl,
+                r_c_YL=rc_yl, R1_error=e1, r_c_error=e2,
+                error=max(abs(e1), abs(e2)))
+
+
+def measure_cap(directory, theta):
+    row = sis.last_row(directory)
+    V, r_c = row["V_bridge_um3"], row["r_contact_bottom_um"]
+    angle = math.degrees(sis.cap_angle(V, r_c)) if r_c and V > 0 else math.nan
+    return dict(angle=angle, error=abs(angle - theta))
+
+
+def case_sets(name, scene):
+    """The --sets that put the scene's case into every run."""
+    if name == "static_bridge":
+        R0, C, theta = scene["case"]
+        return ["Geometry/Aggregate radius=%g" % R0,
+                "Geometry/Compression ratio=%g" % C,
+                "Mechanics/Contact angle=%g" % theta]
+    if name == "sessile_cap":
+        return ["Mechanics/Contact angle=%g" % scene["angle"],
+                "Initial condition/Cap radius=%g" % sis.CAP_RADIUS_UM,
+                "Geometry/Domain radius=%g" % sis.CAP_DOMAIN_RADIUS_UM]
+    return []
+
+
+def write_csv(path, rows):
+    keys = []
+    for row in rows:
+        keys += [k for k in row if k not in keys]
+    with open(path, "w", newline="", encoding="utf-8") as f:
+        writer = csv.DictWriter(f, fieldnames=keys)
+        writer.writeheader()
+        writer.writerows(rows)
+
+
+def read_csv(path):
+    with open(path, newline="", encoding="utf-8") as f:
+        rows = list(csv.DictReader(f))
+    for row in rows:
+        for key, value in row.items():
+            try:
+                row[key] = float(value)
+            except (TypeError, ValueError):
+                pass
+    return rows
+
+
+def error_keys(name):
+    if name == "pfhub_1b":
+        return [("error_%g" % t, "|F - F_ref| at t = %g" % t)
+                for t in PFHUB_TIMES]
+    if name == "static_bridge":
+        return [("error", "max(|R1/R1_YL - 1|, |r_c/r_c_YL - 1|)")]
+    return [("error", "|angle - 120°| (°)")]
+
+
+def plot(name, rows, path, note):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    keys = error_keys(name)
+    fig, axes = plt.subplots(1, len(keys), figsize=(6.2 * len(keys), 4.8),
+                             squeeze=False)
+    families = list(dict.fromkeys(r["family"] for r in rows))
+    markers = "osD^v<>ph*"
+    for ax, (key, label) in zip(axes[0], keys):
+        top = max([r[key] for r in rows if isinstance(r.get(key), float)
+                   and r[key] > 0] + [1e-12]) * 3
+        for k, family in enumerate(families):
+            good = [r for r in rows if r["family"] == family and
+                    r["status"] == "completed" and
+                    isinstance(r.get(key), float) and r[key] > 0]
+            failed = [r for r in rows if r["family"] == family and
+                      r["status"] != "completed"]
+            style = "--" if family.startswith("FEniCSx") else "-"
+            good.sort(key=lambda r: r["wall_s"])
+            text = family + (" (%d failed)" % len(failed) if failed else "")
+            line, = ax.loglog([r["wall_s"] for r in good],
+                              [r[key] for r in good], style,
+                              marker=markers[k % len(markers)], label=text)
+            for r in good:
+                ax.annotate(r["point"], (r["wall_s"], r[key]), fontsize=6,
+                            xytext=(3, 3), textcoords="offset points")
+            if failed:
+                ax.plot([r["wall_s"] for r in failed], [top] * len(failed),
+                        "x", color=line.get_color(), markersize=9)
+        if name == "pfhub_1b" and note:
+            ax.axhline(note, color="grey", lw=0.8, ls=":")
+        ax.set_xlabel("wall time (s, this machine)")
+        ax.set_ylabel(label)
+        ax.grid(True, which="both", lw=0.3)
+    axes[0][0].legend(fontsize=7, loc="best")
+    fig.suptitle("work-precision: %s" % name)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--scene", required=True, choices=sorted(SCENES))
+    parser.add_argument("--out", default=os.path.join(ROOT, "output",
+                                                      "work_precision"))
+    parser.add_argument("--reference", default=None,
+                        help="PFHub F_ref: a run directory or '1e2=F,1e3=F'")
+    parser.add_argument("--reference-error", type=float, default=None,
+                        help="PFHub: the reference's error bar (drawn)")
+    parser.add_argument("--family", action="append",
+                        help="run only these families (by name) and merge "
+                        "them into the CSV")
+    parser.add_argument("--from-csv", action="store_true",
+                        help="redraw from the CSV without running")
+    args = parser.parse_args()
+    scene = SCENES[args.scene]
+    os.makedirs(os.path.join(args.out, "runs"), exist_ok=True)
+    csv_path = os.path.join(args.out, "work_precision_%s.csv" % args.scene)
+    png_path = os.path.join(args.out, "work_precision_%s.png" % args.scene)
+
+    if args.from_csv:
+        rows = read_csv(csv_path)
+    else:
+        reference = None
+        if args.scene == "pfhub_1b":
+            if not args.reference:
+                parser.error("pfhub_1b needs --reference")
+            reference, source = parse_reference(args.reference)
+            print("F_ref: %s (%s)" % (reference, source))
+        print("load average before: %s" % load_average())
+        rows = []
+        order = list(scene["families"])
+        kept = []
+        if args.family and os.path.exists(csv_path):
+            # merge: the other families' rows stay as they were measured
+            kept = [r for r in read_csv(csv_path)
+                    if r["family"] not in args.family]
+        for family, points in scene["families"].items():
+            if args.family and family not in args.family:
+                continue
+            for label, sets in points:
+                if not family.startswith("FEniCSx"):
+                    sets = case_sets(args.scene, scene) + list(sets)
+                row = run_point(args.scene, scene, family, label, sets,
+                                args.out, reference)
+                rows.append(row)
+                print("%-42s %-10s %-9s %8.1f s  error %s  (load %s)" % (
+                    family, label, row["status"], row["wall_s"],
+                    row.get("error", "-"), row["load_after"]), flush=True)
+                # after every run: a stopped sweep keeps what it measured
+                write_csv(csv_path, sorted(
+                    kept + rows, key=lambda r: order.index(r["family"])
+                    if r["family"] in order else len(order)))
+        print("load average after: %s" % load_average())
+        rows = read_csv(csv_path)
+    plot(args.scene, rows, png_path, args.reference_error)
+    print("wrote %s and %s" % (csv_path, png_path))
+    keys = [k for k, _ in error_keys(args.scene)]
+    print("| family | point | status | wall s | " + " | ".join(keys) + " |")
+    print("|---" * (4 + len(keys)) + "|")
+    for r in rows:
+        print("| %s | %s | %s | %.1f | %s |" % (
+            r["family"], r["point"], r["status"], r["wall_s"], " | ".join(
+                "%.3g" % r[k] if isinstance(r.get(k), float) else "-"
+                for k in keys)))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
