@@ -371,12 +371,18 @@ def plot(name, rows, path, note):
                         "x", color=line.get_color(), markersize=9)
         if name == "pfhub_1b" and note:
             ax.axhline(note, color="grey", lw=0.8, ls=":")
+            ax.annotate("reference error bar", (ax.get_xlim()[0], note),
+                        fontsize=6, color="grey", xytext=(4, 2),
+                        textcoords="offset points")
         ax.set_xlabel("wall time (s, this machine)")
         ax.set_ylabel(label)
         ax.grid(True, which="both", lw=0.3)
-    axes[0][0].legend(fontsize=7, loc="best")
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    fig.legend(handles, labels, fontsize=7, loc="lower center",
+               ncol=min(4, len(labels)), frameon=False)
     fig.suptitle("work-precision: %s" % name)
-    fig.tight_layout()
+    rows_of_legend = math.ceil(len(labels) / min(4, max(1, len(labels))))
+    fig.tight_layout(rect=(0, 0.045 * rows_of_legend + 0.02, 1, 1))
     fig.savefig(path, dpi=130)
 
 
@@ -402,6 +408,18 @@ def main():
 
     if args.from_csv:
         rows = read_csv(csv_path)
+        if args.scene == "pfhub_1b" and args.reference:
+            # the errors against another reference, from the F in the CSV
+            reference, source = parse_reference(args.reference)
+            print("F_ref: %s (%s)" % (reference, source))
+            for row in rows:
+                for t in PFHUB_TIMES:
+                    F = row.get("F_%g" % t)
+                    if isinstance(F, float):
+                        row["error_%g" % t] = abs(F - reference[t])
+                if isinstance(row.get("error_%g" % PFHUB_TIMES[-1]), float):
+                    row["error"] = row["error_%g" % PFHUB_TIMES[-1]]
+            write_csv(csv_path, rows)
     else:
         reference = None
         if args.scene == "pfhub_1b":

@@ -159,6 +159,7 @@ namespace livebridge
       // the steps IDA took here, for the first step after the restart
       const unsigned long long accepted = std::max(1ull, attempts);
       next_step                         = to_stop / accepted;
+      mean_step                         = next_step;
       stats.steps += accepted;
       stats.rejected_error += retries;
 

@@ -167,8 +167,8 @@ namespace livebridge
         while (!stop && t < t_end * (1 - 1e-12))
           try
             {
-              last_dt = stepper.advance(t, std::min(next_output, t_end) - t);
-              t += last_dt;
+              t += stepper.advance(t, std::min(next_output, t_end) - t);
+              last_dt = stepper.last_step();
               // rupture at step resolution (the outputs repeat the check)
               if (rupture.watching() && t < next_output * (1 - 1e-12))
                 rupture.check(ch.shape_measures(), t, bridge.gap());

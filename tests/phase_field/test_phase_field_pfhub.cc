@@ -18,6 +18,8 @@ namespace
                                "Mesh/Max level=4",
                                "Time/End time=20",
                                "Output/Interval=10",
+                               "Phase field/Time stepping/Scheme=bdf2",
+                               "Phase field/Time stepping/Tolerance=1e-3",
                                "Phase field/Reuse factorisation=" + reuse},
                               tag);
   }

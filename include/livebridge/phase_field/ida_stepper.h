@@ -52,6 +52,12 @@ namespace livebridge
       {
         return true;
       }
+      /** The mean step IDA took in the last advance. */
+      double
+      last_step() const override
+      {
+        return mean_step;
+      }
       const StepStatistics &
       statistics() const override
       {
@@ -64,7 +70,7 @@ namespace livebridge
       StepStatistics              stats;
       Vector                      y, y_dot;
       bool                        consistent = false;
-      double                      next_step, change = 0;
+      double                      next_step, change = 0, mean_step = 0;
       double                      energy_before, initial_energy;
       /** Time of the last residual evaluation (counts the attempts). */
       double last_residual_time;

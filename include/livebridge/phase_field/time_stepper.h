@@ -120,6 +120,10 @@ namespace livebridge
       /** Is the integrator at its largest step (steady-state test)? */
       virtual bool
       at_maximum_step() const = 0;
+      /** The (mean) step of the last advance: the dt column of the time
+       *  series. */
+      virtual double
+      last_step() const = 0;
       virtual const StepStatistics &
       statistics() const = 0;
     };
@@ -149,6 +153,11 @@ namespace livebridge
       /** Did the last accepted step use the full Maximum time step? */
       bool
       at_maximum_step() const override;
+      double
+      last_step() const override
+      {
+        return last_dt;
+      }
       const StepStatistics &
       statistics() const override
       {
