@@ -78,22 +78,22 @@ SCENES = {
         common=["Time/End time=1000", "Output/Interval=100"],
         families={
             "bdf2 Q3 uniform, Tol 1e-3": [
-                ("16x16", levels(3) + tol(1e-3)),
-                ("32x32", levels(4) + tol(1e-3))],
+                ("16x16", scheme("bdf2") + levels(3) + tol(1e-3)),
+                ("32x32", scheme("bdf2") + levels(4) + tol(1e-3))],
             "bdf2 Q3 32x32, Tol 1e-2 ... 1e-4": [
-                ("Tol 1e-2", levels(4) + tol(1e-2)),
-                ("Tol 3e-3", levels(4) + tol(3e-3)),
-                ("Tol 1e-4", levels(4) + tol(1e-4))],
+                ("Tol 1e-2", scheme("bdf2") + levels(4) + tol(1e-2)),
+                ("Tol 3e-3", scheme("bdf2") + levels(4) + tol(3e-3)),
+                ("Tol 1e-4", scheme("bdf2") + levels(4) + tol(1e-4))],
             "bdf2 Q2 uniform, Tol 1e-3": [
-                ("32x32", degree(2) + levels(4) + tol(1e-3)),
-                ("64x64", degree(2) + levels(5) + tol(1e-3))],
+                ("32x32", scheme("bdf2") + degree(2) + levels(4) + tol(1e-3)),
+                ("64x64", scheme("bdf2") + degree(2) + levels(5) + tol(1e-3))],
             "bdf2 Q2 adaptive 16x16-64x64, Tol 1e-3": [
-                ("64x64", degree(2) + tol(1e-3) + [
+                ("64x64", scheme("bdf2") + degree(2) + tol(1e-3) + [
                     "Mesh/Min level=3", "Mesh/Max level=5",
                     "Mesh/Refinement interval=5"])],
             "bdf2 Q1 uniform, Tol 1e-3": [
-                ("64x64", degree(1) + levels(5) + tol(1e-3)),
-                ("128x128", degree(1) + levels(6) + tol(1e-3))],
+                ("64x64", scheme("bdf2") + degree(1) + levels(5) + tol(1e-3)),
+                ("128x128", scheme("bdf2") + degree(1) + levels(6) + tol(1e-3))],
             "implicit Q3 32x32, Tol 1e-2, 1e-3": [
                 ("Tol 1e-2", scheme("implicit") + levels(4) + tol(1e-2)),
                 ("Tol 1e-3", scheme("implicit") + levels(4) + tol(1e-3))],
