@@ -254,6 +254,9 @@ def run_point(name, scene, family, label, sets, out, reference):
             row.update(measure_bridge(directory, scene["case"], out))
         else:
             row.update(measure_cap(directory, scene["angle"]))
+        if not math.isfinite(row.get("error", math.nan)):
+            row.update(status="no shape", reason="nothing to measure at the "
+                       "end (the region phi > 1/2 is empty)")
         stats = lio.read_solver_statistics(directory) \
             if energies is None else {}
         row["n_dofs"] = stats.get("n_dofs", "")
@@ -378,10 +381,11 @@ def plot(name, rows, path, note):
         ax.set_ylabel(label)
         ax.grid(True, which="both", lw=0.3)
     handles, labels = axes[0][0].get_legend_handles_labels()
+    columns = max(1, min(2 * len(keys), len(labels)))
     fig.legend(handles, labels, fontsize=7, loc="lower center",
-               ncol=min(4, len(labels)), frameon=False)
+               ncol=columns, frameon=False)
     fig.suptitle("work-precision: %s" % name)
-    rows_of_legend = math.ceil(len(labels) / min(4, max(1, len(labels))))
+    rows_of_legend = math.ceil(len(labels) / columns)
     fig.tight_layout(rect=(0, 0.045 * rows_of_legend + 0.02, 1, 1))
     fig.savefig(path, dpi=130)
 
