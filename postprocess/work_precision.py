@@ -311,16 +311,6 @@ def case_sets(name, scene):
     return []
 
 
-def write_csv(path, rows):
-    keys = []
-    for row in rows:
-        keys += [k for k in row if k not in keys]
-    with open(path, "w", newline="", encoding="utf-8") as f:
-        writer = csv.DictWriter(f, fieldnames=keys)
-        writer.writeheader()
-        writer.writerows(rows)
-
-
 def read_csv(path):
     with open(path, newline="", encoding="utf-8") as f:
         rows = list(csv.DictReader(f))
@@ -423,7 +413,7 @@ def main():
                         row["error_%g" % t] = abs(F - reference[t])
                 if isinstance(row.get("error_%g" % PFHUB_TIMES[-1]), float):
                     row["error"] = row["error_%g" % PFHUB_TIMES[-1]]
-            write_csv(csv_path, rows)
+            sis.write_csv(csv_path, rows)
     else:
         reference = None
         if args.scene == "pfhub_1b":
@@ -452,7 +442,7 @@ def main():
                     family, label, row["status"], row["wall_s"],
                     row.get("error", "-"), row["load_after"]), flush=True)
                 # after every run: a stopped sweep keeps what it measured
-                write_csv(csv_path, sorted(
+                sis.write_csv(csv_path, sorted(
                     kept + rows, key=lambda r: order.index(r["family"])
                     if r["family"] in order else len(order)))
         print("load average after: %s" % load_average())
