@@ -16,6 +16,15 @@ degree and mesh kind. Scenes:
                  equilibrium; the error is max(|R1/R1_YL - 1|, |r_c/r_c_YL - 1|)
                  against the quasi-static level's Young-Laplace bridge of the
                  volume the user set, 4/3 pi R0^3.
+  small_bridge, bridge, cylinder_limit, forced_rupture
+                 the living-bridge scenes of prm/ at every model level: the
+                 cylinder ODE, the quasi-static level and the phase field at
+                 several eps; the error is |x / x_ref - 1| of each observable
+                 (t_rupture and R1*, k, k, the gap at tearing and t_rupture)
+                 against the phase field's epsilon -> 0 value.
+  levels         no runs: the model-level chart of the four living scenes
+                 from their CSVs, and the cheapest set-up per observable
+                 that meets the scene's accuracy target.
   sessile_cap    a 120-degree cap of a 40 µm aggregate (prm/verification/
                  sessile_drop.prm, np = 1); the error is |angle - 120 deg|, the
                  angle of the spherical cap with the volume of {phi > 1/2} and
@@ -27,7 +36,8 @@ machine: the script prints the load average before and after. A failed run
 is a point of the CSV with its status and reason, drawn as a cross on the top
 edge of the chart and counted in the legend; it never stops the script.
 
-  work_precision.py --scene pfhub_1b|static_bridge|sessile_cap
+  work_precision.py --scene pfhub_1b|static_bridge|sessile_cap|small_bridge|
+                            bridge|cylinder_limit|forced_rupture|levels
       [--out DIR] [--reference RUN_DIR | --reference "1e2=129.84,1e3=74.25"]
       [--family NAME]... [--from-csv]
 
@@ -157,6 +167,71 @@ SCENES = {
 }
 
 
+def eps(value, *extra):
+    return ["Phase field/Interface width=%g" % value] + list(extra)
+
+
+#: The living-bridge scenes of prm/ at every model level. Each observable is
+#: (summary key, converged value, its error bar, where it comes from, the
+#: scene's accuracy target as a relative error); the
+#: error of a run is |x / x_ref - 1| per observable, and "error" is the
+#: largest of them. The converged values are the phase-field level's
+#: epsilon -> 0 estimates of docs/validation.md ("epsilon-convergence of the
+#: living bridge"). A level that does not predict an observable (the cylinder
+#: model has no capillary instability, so no tearing) leaves it empty; a run
+#: that predicts none of them is a "no prediction" point.
+LEVELS = [("ode", ["Model/Level=ode"]),
+          ("quasistatic", ["Model/Level=quasistatic"])]
+LIVING = {
+    "small_bridge": dict(
+        prm="prm/small_bridge.prm", np=1,
+        common=["Model/Stop at rupture=true"],
+        observables=[
+            ("t_rupture_h", 11.525, 0.017, "obstacle, eps = 1 µm", 0.02),
+            ("R1_star_um", 24.73, 0.31, "obstacle, eps = 1 µm", 0.05)],
+        families={
+            "ode": LEVELS[:1], "quasistatic": LEVELS[1:],
+            "phasefield 2D obstacle Q1, 4 cells/2eps": [
+                ("eps 4", eps(4)), ("eps 3", eps(3)),
+                ("eps 2 (shipped)", eps(2))],
+        }),
+    "bridge": dict(
+        prm="prm/bridge.prm", np=1, common=[],
+        observables=[
+            ("k_um_per_h", -0.2351, 0.0015, "quartic, eps = 4, 2, 1 µm",
+             0.02)],
+        families={
+            "ode": LEVELS[:1], "quasistatic": LEVELS[1:],
+            "phasefield 2D quartic Q1, 4 cells/2eps": [
+                ("eps 8", eps(8)), ("eps 6", eps(6)),
+                ("eps 4 (shipped)", eps(4)), ("eps 2", eps(2))],
+        }),
+    "cylinder_limit": dict(
+        prm="prm/cylinder_limit.prm", np=1, common=[],
+        observables=[
+            ("k_um_per_h", -0.5201, 0.0005, "quartic, eps = 4, 2, 1 µm",
+             0.02)],
+        families={
+            "ode": LEVELS[:1], "quasistatic": LEVELS[1:],
+            "phasefield 2D quartic Q1, 4 cells/2eps": [
+                ("eps 8", eps(8)), ("eps 6 (shipped)", eps(6)),
+                ("eps 4", eps(4)), ("eps 2", eps(2))],
+        }),
+    "forced_rupture": dict(
+        prm="prm/forced_rupture.prm", np=1, common=[],
+        observables=[
+            ("gap_at_tearing_over_b", 2.292, 0.003, "quartic, eps = 4, 2 µm",
+             0.02),
+            ("t_rupture_h", 12.40, 0.03, "quartic, eps = 4, 2 µm", 0.02)],
+        families={
+            "ode": LEVELS[:1], "quasistatic": LEVELS[1:],
+            "phasefield 2D quartic Q1": [
+                ("eps 8", eps(8)), ("eps 6", eps(6))],
+        }),
+}
+SCENES.update(LIVING)
+
+
 def load_average():
     return "%.2f %.2f %.2f" % os.getloadavg()
 
@@ -252,13 +327,20 @@ def run_point(name, scene, family, label, sets, out, reference):
             row["error"] = row["error_%g" % PFHUB_TIMES[-1]]
         elif name == "static_bridge":
             row.update(measure_bridge(directory, scene["case"], out))
+        elif name in LIVING:
+            row.update(measure_living(directory, scene["observables"]))
         else:
             row.update(measure_cap(directory, scene["angle"]))
         if not math.isfinite(row.get("error", math.nan)):
-            row.update(status="no shape", reason="nothing to measure at the "
-                       "end (the region phi > 1/2 is empty)")
-        stats = lio.read_solver_statistics(directory) \
-            if energies is None else {}
+            if name in LIVING:
+                row.update(status="no prediction", reason="this level "
+                           "predicts none of the observables")
+            else:
+                row.update(status="no shape", reason="nothing to measure at "
+                           "the end (the region phi > 1/2 is empty)")
+        phase_field = energies is None and \
+            os.path.exists(os.path.join(directory, "solver_statistics.json"))
+        stats = lio.read_solver_statistics(directory) if phase_field else {}
         row["n_dofs"] = stats.get("n_dofs", "")
         row["steps"] = stats.get("steps", "")
     except (lio.RunFileError, KeyError, ValueError) as e:
@@ -288,6 +370,21 @@ def measure_bridge(directory, case, out):
     return dict(R1=row["R1_um"], r_c=row["r_contact_top_um"], R1_YL=R1_yl,
                 r_c_YL=rc_yl, R1_error=e1, r_c_error=e2,
                 error=max(abs(e1), abs(e2)))
+
+
+def measure_living(directory, observables):
+    """Each observable of summary.json and its relative error."""
+    summary = lio.read_summary(directory)
+    row, errors = {}, []
+    for key, reference, _, _, _ in observables:
+        value = summary.get(key)
+        value = math.nan if value is None else float(value)
+        row[key] = value
+        row["error_" + key] = abs(value / reference - 1)
+        if math.isfinite(value):
+            errors.append(row["error_" + key])
+    row["error"] = max(errors) if errors else math.nan
+    return row
 
 
 def measure_cap(directory, theta):
@@ -329,6 +426,9 @@ def error_keys(name):
                 for t in PFHUB_TIMES]
     if name == "static_bridge":
         return [("error", "max(|R1/R1_YL - 1|, |r_c/r_c_YL - 1|)")]
+    if name in LIVING:
+        return [("error_" + key, "|%s / %g - 1|" % (key, reference))
+                for key, reference, _, _, _ in LIVING[name]["observables"]]
     return [("error", "|angle - 120°| (°)")]
 
 
@@ -349,7 +449,7 @@ def plot(name, rows, path, note):
                     r["status"] == "completed" and
                     isinstance(r.get(key), float) and r[key] > 0]
             failed = [r for r in rows if r["family"] == family and
-                      r["status"] != "completed"]
+                      r["status"] not in ("completed", "no prediction")]
             style = "--" if family.startswith("FEniCSx") else "-"
             good.sort(key=lambda r: r["wall_s"])
             text = family + (" (%d failed)" % len(failed) if failed else "")
@@ -362,6 +462,19 @@ def plot(name, rows, path, note):
             if failed:
                 ax.plot([r["wall_s"] for r in failed], [top] * len(failed),
                         "x", color=line.get_color(), markersize=9)
+        if name in LIVING:
+            for key_, reference, bar, _, target in LIVING[name]["observables"]:
+                if key == "error_" + key_:
+                    ax.axhline(abs(bar / reference), color="grey", lw=0.8,
+                               ls=":")
+                    ax.annotate("reference error bar",
+                                (ax.get_xlim()[0], abs(bar / reference)),
+                                fontsize=6, color="grey", xytext=(4, 2),
+                                textcoords="offset points")
+                    ax.axhline(target, color="red", lw=0.8, ls="--")
+                    ax.annotate("scene's target", (ax.get_xlim()[0], target),
+                                fontsize=6, color="red", xytext=(4, 2),
+                                textcoords="offset points")
         if name == "pfhub_1b" and note:
             ax.axhline(note, color="grey", lw=0.8, ls=":")
             ax.annotate("reference error bar", (ax.get_xlim()[0], note),
@@ -380,9 +493,95 @@ def plot(name, rows, path, note):
     fig.savefig(path, dpi=130)
 
 
+def level_of(family):
+    return family.split(" ")[0] + (" 3D" if " 3D" in family else "")
+
+
+def cheapest(rows, key, target):
+    """The cheapest completed row whose error on key meets target."""
+    good = [r for r in rows if r["status"] == "completed" and
+            isinstance(r.get(key), float) and r[key] <= target]
+    return min(good, key=lambda r: r["wall_s"]) if good else None
+
+
+def levels_chart(out, path):
+    """All living scenes on one chart: the error of each observable against
+    the wall time, one marker per model level; prints, per observable, the
+    cheapest set-up that meets the scene's target."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    panels = [(name, observable) for name in LIVING
+              for observable in LIVING[name]["observables"]]
+    columns = 3
+    fig, axes = plt.subplots(math.ceil(len(panels) / columns), columns,
+                             figsize=(4.2 * columns, 3.4 *
+                                      math.ceil(len(panels) / columns)),
+                             squeeze=False)
+    style = {"ode": ("s", "tab:green"), "quasistatic": ("D", "tab:orange"),
+             "phasefield": ("o", "tab:blue"), "phasefield 3D": ("^", "tab:red")}
+    print("| scene | observable | target | cheapest set-up that meets it | "
+          "error | wall s |")
+    print("|---|---|---|---|---|---|")
+    for ax, (name, (key, reference, bar, _, target)) in zip(
+            axes.flat, panels):
+        csv_path = os.path.join(out, "work_precision_%s.csv" % name)
+        rows = read_csv(csv_path) if os.path.exists(csv_path) else []
+        error_key = "error_" + key
+        for level, (marker, colour) in style.items():
+            points = sorted([r for r in rows if level_of(r["family"]) == level
+                             and r["status"] == "completed" and
+                             isinstance(r.get(error_key), float) and
+                             r[error_key] > 0], key=lambda r: r["wall_s"])
+            if points:
+                ax.loglog([r["wall_s"] for r in points],
+                          [r[error_key] for r in points], "-" + marker,
+                          color=colour, label=level)
+                for r in points:
+                    ax.annotate(r["point"] if level == "phasefield" else "",
+                                (r["wall_s"], r[error_key]), fontsize=6,
+                                xytext=(3, 3), textcoords="offset points")
+            missing = [r for r in rows if level_of(r["family"]) == level
+                       and r["status"] == "completed" and
+                       not isinstance(r.get(error_key), float)]
+            if missing:
+                ax.annotate("%s: not predicted" % level, (0.02, 0.02 + 0.07 *
+                            list(style).index(level)), xycoords="axes fraction",
+                            fontsize=6, color=colour)
+        ax.axhline(target, color="red", lw=0.8, ls="--")
+        ax.axhline(abs(bar / reference), color="grey", lw=0.8, ls=":")
+        ax.set_title("%s: %s" % (name, key), fontsize=8)
+        ax.set_xlabel("wall time (s)", fontsize=7)
+        ax.set_ylabel("relative error", fontsize=7)
+        ax.tick_params(labelsize=6)
+        ax.grid(True, which="both", lw=0.3)
+        best = cheapest(rows, error_key, target)
+        print("| %s | %s | %g %% | %s | %s | %s |" % (
+            name, key, 100 * target,
+            "%s, %s" % (best["family"], best["point"]) if best else "none",
+            "%.2g %%" % (100 * best[error_key]) if best else "-",
+            "%.1f" % best["wall_s"] if best else "-"))
+    for ax in list(axes.flat)[len(panels):]:
+        ax.axis("off")
+    handles = [plt.Line2D([], [], marker=m, color=c, label=level)
+               for level, (m, c) in style.items()] + [
+        plt.Line2D([], [], color="red", ls="--", label="scene's target"),
+        plt.Line2D([], [], color="grey", ls=":",
+                   label="error bar of the converged value")]
+    fig.legend(handles=handles, fontsize=7, loc="lower center", ncol=6,
+               frameon=False)
+    fig.suptitle("model levels: error against cost on the scenes of prm/")
+    fig.tight_layout(rect=(0, 0.05, 1, 1))
+    fig.savefig(path, dpi=130)
+    print("wrote %s" % path)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--scene", required=True, choices=sorted(SCENES))
+    parser.add_argument("--scene", required=True,
+                        choices=sorted(SCENES) + ["levels"],
+                        help="'levels': the model-level chart of the living "
+                        "scenes, drawn from their CSVs in --out")
     parser.add_argument("--out", default=os.path.join(ROOT, "output",
                                                       "work_precision"))
     parser.add_argument("--reference", default=None,
@@ -395,6 +594,9 @@ def main():
     parser.add_argument("--from-csv", action="store_true",
                         help="redraw from the CSV without running")
     args = parser.parse_args()
+    if args.scene == "levels":
+        levels_chart(args.out, os.path.join(args.out, "model_levels.png"))
+        return 0
     scene = SCENES[args.scene]
     os.makedirs(os.path.join(args.out, "runs"), exist_ok=True)
     csv_path = os.path.join(args.out, "work_precision_%s.csv" % args.scene)
