@@ -23,6 +23,15 @@ foreach(_feature MPI P4EST TRILINOS PETSC SUNDIALS)
   endif()
 endforeach()
 
+# scripts/build --sanitize: AddressSanitizer and UndefinedBehaviorSanitizer on
+# the project's code (deal.II and its dependencies are not instrumented).
+option(LIVEBRIDGE_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(LIVEBRIDGE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})

@@ -556,14 +556,15 @@ def find_livebridge(path=None):
 
 
 def livebridge_command(prm, output, sets=(), np=1, exe=None):
-    """The command line that run_livebridge runs (a list)."""
+    """The command line that run_livebridge runs (a list). A rerun into the
+    same directory replaces the run it holds (--overwrite)."""
     if isinstance(sets, dict):
         sets = ["%s=%s" % item for item in sets.items()]
     command = ["mpirun", "-np", str(np)] if np > 1 else []
     command.append(find_livebridge(exe))
     for assignment in sets:
         command += ["--set", assignment]
-    return command + ["--output", output, prm]
+    return command + ["--overwrite", "--output", output, prm]
 
 
 def run_livebridge(prm, output, sets=(), np=1, exe=None, timeout=None,

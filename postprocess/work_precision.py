@@ -39,7 +39,7 @@ edge of the chart and counted in the legend; it never stops the script.
   work_precision.py --scene pfhub_1b|static_bridge|sessile_cap|small_bridge|
                             bridge|cylinder_limit|forced_rupture|levels
       [--out DIR] [--reference RUN_DIR | --reference "1e2=129.84,1e3=74.25"]
-      [--family NAME]... [--from-csv]
+      [--family NAME [--point LABEL]...]... [--from-csv]
 
 Writes DIR/work_precision_<scene>.csv and .png and prints a table.
 """
@@ -226,7 +226,8 @@ LIVING = {
         families={
             "ode": LEVELS[:1], "quasistatic": LEVELS[1:],
             "phasefield 2D quartic Q1": [
-                ("eps 8", eps(8)), ("eps 6", eps(6))],
+                ("eps 8", eps(8)), ("eps 6", eps(6)),
+                ("eps 3 (shipped)", eps(3))],
         }),
 }
 SCENES.update(LIVING)
@@ -497,17 +498,19 @@ def level_of(family):
     return family.split(" ")[0] + (" 3D" if " 3D" in family else "")
 
 
-def cheapest(rows, key, target):
-    """The cheapest completed row whose error on key meets target."""
+def cheapest(rows, key, target, bar=0.0):
+    """The cheapest completed row whose error on key meets target even if
+    the reference is off by its error bar."""
     good = [r for r in rows if r["status"] == "completed" and
-            isinstance(r.get(key), float) and r[key] <= target]
+            isinstance(r.get(key), float) and r[key] + bar <= target]
     return min(good, key=lambda r: r["wall_s"]) if good else None
 
 
 def levels_chart(out, path):
     """All living scenes on one chart: the error of each observable against
     the wall time, one marker per model level; prints, per observable, the
-    cheapest set-up that meets the scene's target."""
+    cheapest set-up that meets the scene's target (with the reference's
+    error bar added to its error)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -520,6 +523,7 @@ def levels_chart(out, path):
                              squeeze=False)
     style = {"ode": ("s", "tab:green"), "quasistatic": ("D", "tab:orange"),
              "phasefield": ("o", "tab:blue"), "phasefield 3D": ("^", "tab:red")}
+    drawn = set()
     print("| scene | observable | target | cheapest set-up that meets it | "
           "error | wall s |")
     print("|---|---|---|---|---|---|")
@@ -541,9 +545,12 @@ def levels_chart(out, path):
                     ax.annotate(r["point"] if level == "phasefield" else "",
                                 (r["wall_s"], r[error_key]), fontsize=6,
                                 xytext=(3, 3), textcoords="offset points")
+            if points:
+                drawn.add(level)
             missing = [r for r in rows if level_of(r["family"]) == level
-                       and r["status"] == "completed" and
-                       not isinstance(r.get(error_key), float)]
+                       and r["status"] in ("completed", "no prediction") and
+                       not (isinstance(r.get(error_key), float) and
+                            math.isfinite(r[error_key]))]
             if missing:
                 ax.annotate("%s: not predicted" % level, (0.02, 0.02 + 0.07 *
                             list(style).index(level)), xycoords="axes fraction",
@@ -555,7 +562,7 @@ def levels_chart(out, path):
         ax.set_ylabel("relative error", fontsize=7)
         ax.tick_params(labelsize=6)
         ax.grid(True, which="both", lw=0.3)
-        best = cheapest(rows, error_key, target)
+        best = cheapest(rows, error_key, target, abs(bar / reference))
         print("| %s | %s | %g %% | %s | %s | %s |" % (
             name, key, 100 * target,
             "%s, %s" % (best["family"], best["point"]) if best else "none",
@@ -564,7 +571,7 @@ def levels_chart(out, path):
     for ax in list(axes.flat)[len(panels):]:
         ax.axis("off")
     handles = [plt.Line2D([], [], marker=m, color=c, label=level)
-               for level, (m, c) in style.items()] + [
+               for level, (m, c) in style.items() if level in drawn] + [
         plt.Line2D([], [], color="red", ls="--", label="scene's target"),
         plt.Line2D([], [], color="grey", ls=":",
                    label="error bar of the converged value")]
@@ -591,6 +598,9 @@ def main():
     parser.add_argument("--family", action="append",
                         help="run only these families (by name) and merge "
                         "them into the CSV")
+    parser.add_argument("--point", action="append",
+                        help="with --family: run only these points (by "
+                        "label) and merge them into the CSV")
     parser.add_argument("--from-csv", action="store_true",
                         help="redraw from the CSV without running")
     args = parser.parse_args()
@@ -627,14 +637,19 @@ def main():
         rows = []
         order = list(scene["families"])
         kept = []
+        def selected(family, point):
+            return (not args.family or family in args.family) and \
+                (not args.point or point in args.point)
         if args.family and os.path.exists(csv_path):
-            # merge: the other families' rows stay as they were measured
+            # merge: the other rows stay as they were measured
             kept = [r for r in read_csv(csv_path)
-                    if r["family"] not in args.family]
+                    if not selected(r["family"], r["point"])]
         for family, points in scene["families"].items():
             if args.family and family not in args.family:
                 continue
             for label, sets in points:
+                if not selected(family, label):
+                    continue
                 if not family.startswith("FEniCSx"):
                     sets = case_sets(args.scene, scene) + list(sets)
                 row = run_point(args.scene, scene, family, label, sets,

@@ -38,8 +38,9 @@ namespace livebridge
     prm.add_parameter("Plate gap",
                       plate_gap_input,
                       "[µm] Plate separation b. When > 0 it overrides "
-                      "'Compression ratio'; 0 derives b from C. Must be below "
-                      "2 R0 (the plates must touch the aggregate).",
+                      "'Compression ratio'; 0 derives b from C. Must be at "
+                      "least 1 µm and below 2 R0 (the plates must touch the "
+                      "aggregate).",
                       Patterns::Double(0.0, 2.0e4));
     prm.add_parameter("Domain radius",
                       domain_radius,
@@ -66,6 +67,12 @@ namespace livebridge
   {
     if (plate_gap_input > 0.0)
       {
+        if (plate_gap_input < 1.0)
+          throw_input_error(source,
+                            "Geometry/Plate gap",
+                            format_number(plate_gap_input),
+                            "must be 0 (b from Compression ratio) or at least "
+                            "1 µm");
         if (plate_gap_input >= 2.0 * aggregate_radius)
           throw_input_error(source,
                             "Geometry/Plate gap",

@@ -1,17 +1,22 @@
 /**
  * livebridge: run a living-capillary-bridge scene from a parameter file.
  *
- *   livebridge [--set "Section/Name=value"]... [--output DIR] FILE.prm
+ *   livebridge [--set "Section/Name=value"]... [--output DIR [--overwrite]]
+ *              FILE.prm
  *   livebridge --print-parameters | --help | --version
  *
- * Exit codes: 0 success, 1 the run failed, 2 bad input (nothing written).
+ * Exit codes: 0 success, 1 the run failed, 2 bad input (nothing written),
+ * 128 + N stopped by signal N (SIGINT 130, SIGTERM 143; outputs written).
  */
 #include <deal.II/base/mpi.h>
 
 #include <livebridge/input_error.h>
+#include <livebridge/level_check.h>
+#include <livebridge/run_control.h>
 #include <livebridge/scene_driver.h>
 #include <livebridge/scene_parameters.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -20,24 +25,30 @@
 namespace
 {
   const char *usage =
-    "usage: livebridge [--set \"Section/Name=value\"]... [--output DIR] "
-    "FILE.prm\n"
+    "usage: livebridge [--set \"Section/Name=value\"]... [--output DIR "
+    "[--overwrite]] FILE.prm\n"
     "       livebridge --print-parameters | --help | --version\n"
     "\n"
     "Runs the scene in FILE.prm at the level given by Model/Level and writes\n"
     "timeseries.csv, summary.json and shape files to --output DIR (default:\n"
     "Output/Directory, or output/<FILE without .prm>).\n"
     "  --set \"Section/Name=value\"  override one parameter (repeatable)\n"
-    "  --output DIR                 output directory\n"
+    "  --output DIR                 output directory (new, empty, or one\n"
+    "                               that holds no run)\n"
+    "  --overwrite                  reuse an output directory that holds a\n"
+    "                               run: its files are removed first\n"
+    "  --quiet                      no progress line between outputs\n"
     "  --print-parameters           every parameter with units and range\n"
     "  --help, --version\n"
-    "Exit codes: 0 success, 1 run failed, 2 bad input.\n";
+    "Exit codes: 0 success, 1 run failed, 2 bad input, 130/143 stopped by\n"
+    "SIGINT/SIGTERM (outputs written, summary.json status \"interrupted\").\n";
 
   struct CommandLine
   {
     std::vector<std::string> sets;
     std::string              output, prm_file;
-    bool help = false, version = false, print_parameters = false;
+    bool help = false, version = false, print_parameters = false,
+         overwrite = false, quiet = false;
   };
 
   CommandLine
@@ -65,6 +76,10 @@ namespace
           cl.sets.push_back(arg.substr(6));
         else if (arg == "--output")
           cl.output = value();
+        else if (arg == "--overwrite")
+          cl.overwrite = true;
+        else if (arg == "--quiet")
+          cl.quiet = true;
         else if (arg.rfind("--output=", 0) == 0)
           cl.output = arg.substr(9);
         else if (!arg.empty() && arg[0] == '-')
@@ -88,6 +103,56 @@ namespace
     if (!p.output.directory.empty())
       return p.output.directory;
     return "output/" + std::filesystem::path(p.source()).stem().string();
+  }
+
+  /** Whether a file name is one a run writes into its output directory. */
+  bool
+  is_run_file(const std::string &name)
+  {
+    namespace fs                                = std::filesystem;
+    static const std::vector<std::string> names = {"timeseries.csv",
+                                                   "summary.json",
+                                                   "solver_statistics.json",
+                                                   "run_info.json",
+                                                   "parameters.prm"};
+    const std::string extension = fs::path(name).extension().string();
+    return std::find(names.begin(), names.end(), name) != names.end() ||
+           extension == ".vtu" || extension == ".pvtu" || extension == ".pvd" ||
+           (name.size() > 1 && name[0] == '.' &&
+            name.find(".tmp") != std::string::npos);
+  }
+
+  /**
+   * An output directory must be new, empty, or hold no run; with
+   * --overwrite, the files of the run it holds are removed (nothing else).
+   */
+  void
+  prepare_output_directory(const std::string &directory,
+                           const bool         overwrite,
+                           const bool         root)
+  {
+    namespace fs = std::filesystem;
+    using livebridge::InputError;
+    std::error_code error;
+    if (!fs::exists(directory, error))
+      return;
+    if (!fs::is_directory(directory, error))
+      throw InputError("--output " + directory + ": not a directory");
+    std::vector<fs::path> run_files;
+    for (const auto &entry : fs::directory_iterator(directory, error))
+      if (entry.is_regular_file(error) &&
+          is_run_file(entry.path().filename().string()))
+        run_files.push_back(entry.path());
+    if (run_files.empty())
+      return;
+    if (!overwrite)
+      throw InputError("--output " + directory + ": holds another run (" +
+                       run_files.front().filename().string() +
+                       "); choose a new directory or pass --overwrite");
+    if (root)
+      for (const auto &file : run_files)
+        fs::remove(file, error);
+    MPI_Barrier(MPI_COMM_WORLD);
   }
 } // namespace
 
@@ -114,10 +179,23 @@ main(int argc, char **argv)
       parameters.read(cl.prm_file, cl.sets);
       const std::string dir =
         cl.output.empty() ? default_output_directory(parameters) : cl.output;
-      livebridge::run_scene(parameters,
-                            dir,
-                            std::vector<std::string>(argv, argv + argc),
-                            root ? std::cout : std::clog);
+      livebridge::check_level(parameters);
+      prepare_output_directory(dir, cl.overwrite, root);
+      livebridge::set_progress_line(!cl.quiet);
+      livebridge::install_interrupt_handlers();
+      const livebridge::RunResult result =
+        livebridge::run_scene(parameters,
+                              dir,
+                              std::vector<std::string>(argv, argv + argc),
+                              root ? std::cout : std::clog);
+      if (result.interrupt_signal)
+        {
+          if (root)
+            std::cerr << "livebridge: " << result.failure_reason
+                      << " (outputs up to then are in " << dir << ")"
+                      << std::endl;
+          return 128 + result.interrupt_signal;
+        }
       return 0;
     }
   catch (const livebridge::InputError &e)

@@ -1,7 +1,10 @@
 #include <livebridge/output.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -76,36 +79,49 @@ namespace livebridge
   void
   TimeSeriesWriter::append(const ObservableRecord &record)
   {
-    rows.push_back(record);
     std::ostringstream out;
-    out << header() << '\n';
+    if (rows.empty())
+      out << header() << '\n';
+    rows.push_back(record);
     const auto cell = [&out](const std::optional<double> &v) {
       out << ',';
       if (v && std::isfinite(*v))
         out << format_number(*v);
     };
-    for (const auto &r : rows)
-      {
-        out << format_number(r.t_h);
-        for (const auto *v : {&r.R1_um,
-                              &r.R_neck_um,
-                              &r.R2_um,
-                              &r.r_contact_top_um,
-                              &r.r_contact_bottom_um,
-                              &r.R_film_top_um,
-                              &r.R_film_bottom_um,
-                              &r.V_bridge_um3,
-                              &r.V_film_um3,
-                              &r.energy,
-                              &r.dt_h,
-                              &r.n_cells,
-                              &r.n_dofs,
-                              &r.wall_s,
-                              &r.V_tissue_um3})
-          cell(*v);
-        out << '\n';
-      }
-    write_file_atomically(path, out.str());
+    const auto &r = record;
+    out << format_number(r.t_h);
+    for (const auto *v : {&r.R1_um,
+                          &r.R_neck_um,
+                          &r.R2_um,
+                          &r.r_contact_top_um,
+                          &r.r_contact_bottom_um,
+                          &r.R_film_top_um,
+                          &r.R_film_bottom_um,
+                          &r.V_bridge_um3,
+                          &r.V_film_um3,
+                          &r.energy,
+                          &r.dt_h,
+                          &r.n_cells,
+                          &r.n_dofs,
+                          &r.wall_s,
+                          &r.V_tissue_um3})
+      cell(*v);
+    out << '\n';
+    // One write(2) per row on a file opened for appending: a killed run
+    // leaves whole rows, and a row costs the same however long the run.
+    const int flags = O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC |
+                      (rows.size() == 1 ? O_TRUNC : 0);
+    const int fd = ::open(path.c_str(), flags, 0644);
+    if (fd < 0)
+      throw std::runtime_error("cannot write " + path + ": " +
+                               std::strerror(errno));
+    const std::string line    = out.str();
+    const ssize_t     written = ::write(fd, line.data(), line.size());
+    const int         error   = errno;
+    ::close(fd);
+    if (written != static_cast<ssize_t>(line.size()))
+      throw std::runtime_error("failed writing " + path + ": " +
+                               std::strerror(error));
   }
 
   namespace

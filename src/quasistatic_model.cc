@@ -8,6 +8,7 @@
 #include <livebridge/observables.h>
 #include <livebridge/profile_output.h>
 #include <livebridge/quasistatic_model.h>
+#include <livebridge/run_control.h>
 #include <livebridge/scene_driver.h>
 
 #include <cmath>
@@ -351,6 +352,7 @@ namespace livebridge
         VectorType y_last = y;
         const auto output =
           [&](const double t, const VectorType &u, const double step) {
+            stop_if_interrupted();
             last_step = step;
             if (result.ruptured)
               return;
@@ -374,13 +376,23 @@ namespace livebridge
             rupture(hi);
           };
         VectorType u = y;
-        result.steps = integrate(model,
-                                 bio,
-                                 u,
-                                 0.0,
-                                 parameters.time.end_time,
-                                 parameters.output.interval,
-                                 output);
+        try
+          {
+            result.steps = integrate(model,
+                                     bio,
+                                     u,
+                                     0.0,
+                                     parameters.time.end_time,
+                                     parameters.output.interval,
+                                     output);
+          }
+        catch (const RunInterrupted &e)
+          {
+            result.interrupt_signal = e.signal;
+            result.failure_reason =
+              std::string(e.what()) +
+              " at t = " + format_number(series.records().back().t_h) + " h";
+          }
       }
     write_summary(parameters,
                   series.records(),

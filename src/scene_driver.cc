@@ -5,6 +5,7 @@
 #include <livebridge/input_error.h>
 #include <livebridge/level_check.h>
 #include <livebridge/phase_field/run.h>
+#include <livebridge/run_control.h>
 #include <livebridge/run_record.h>
 #include <livebridge/scene_driver.h>
 
@@ -83,9 +84,21 @@ namespace livebridge
       ++result.steps;
     };
     for (long long i = 0; i <= n_steps; ++i)
-      record(i * dt);
-    if (t_end > n_steps * dt * (1 + 1e-12) + 1e-12)
+      {
+        record(i * dt);
+        if ((result.interrupt_signal = interrupt_signal()))
+          break;
+      }
+    if (!result.interrupt_signal && t_end > n_steps * dt * (1 + 1e-12) + 1e-12)
       record(t_end);
+    if (result.interrupt_signal)
+      {
+        result.failure_reason =
+          "interrupted by " + signal_name(result.interrupt_signal) +
+          " at t = " + format_number(series.records().back().t_h) + " h";
+        result.ruptured =
+          result.ruptured && result.t_rupture <= series.records().back().t_h;
+      }
     --result.steps; // the initial state is not a step
 
     write_summary(parameters,
@@ -129,7 +142,10 @@ namespace livebridge
               : std::optional<double>());
     s.add("steps", result.steps);
     s.add("wall_s", wall_seconds);
-    s.add("status", result.failure_reason.empty() ? "completed" : "failed");
+    s.add("status",
+          result.interrupt_signal         ? "interrupted"
+          : result.failure_reason.empty() ? "completed"
+                                          : "failed");
     if (result.failure_reason.empty())
       s.add_null("failure_reason");
     else
@@ -150,12 +166,28 @@ namespace livebridge
     // Only now, with the input known to be good, touch the file system.
     std::filesystem::create_directories(output_directory);
     write_run_record(parameters, output_directory, command_line);
-    if (level == "ode")
-      result = run_cylinder_model(parameters, output_directory);
-    else if (level == "phasefield")
-      result = run_phase_field(parameters, output_directory);
-    else
-      result = run_quasistatic_model(parameters, output_directory);
+    try
+      {
+        if (level == "ode")
+          result = run_cylinder_model(parameters, output_directory);
+        else if (level == "phasefield")
+          result = run_phase_field(parameters, output_directory);
+        else
+          result = run_quasistatic_model(parameters, output_directory);
+      }
+    catch (const std::exception &e)
+      {
+        // a level that failed before its own summary: say why in one
+        // (the rows it wrote stay in timeseries.csv)
+        if (!std::filesystem::exists(output_directory + "/summary.json"))
+          {
+            RunResult failed;
+            failed.failure_reason = one_line(e.what());
+            write_summary(
+              parameters, {}, failed, timer.wall_time(), output_directory);
+          }
+        throw;
+      }
 
     std::ifstream summary(output_directory + "/summary.json");
     log << "LiveBridge " << level << " run of " << parameters.source()

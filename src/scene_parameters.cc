@@ -98,6 +98,57 @@ namespace livebridge
       }
   }
 
+  namespace
+  {
+    /**
+     * Follow the include statements of a parameter file (resolved, as
+     * deal.II resolves them, against the working directory) and throw an
+     * InputError on a cycle or a file that cannot be opened, which deal.II
+     * would otherwise follow until the stack overflows.
+     */
+    void
+    check_includes(const std::string &file, std::vector<std::string> &chain)
+    {
+      namespace fs = std::filesystem;
+      std::error_code error;
+      const auto      canonical = fs::weakly_canonical(file, error).string();
+      for (const auto &other : chain)
+        if (fs::weakly_canonical(other, error).string() == canonical)
+          {
+            std::string cycle;
+            for (const auto &f : chain)
+              cycle += f + " -> ";
+            throw InputError(chain.front() + ": include cycle: " + cycle +
+                             file);
+          }
+      if (chain.size() >= 32)
+        throw InputError(chain.front() + ": includes nested more than 32 deep");
+      std::ifstream in(file);
+      if (!fs::is_regular_file(file) || !in)
+        throw InputError(chain.empty()
+                           ? file + ": cannot open the parameter file"
+                           : chain.back() + ": include " + file +
+                               ": cannot open the file");
+      chain.push_back(file);
+      std::string line;
+      while (std::getline(in, line))
+        {
+          line = line.substr(0, line.find('#'));
+          std::istringstream words(line);
+          std::string        keyword, name;
+          words >> keyword;
+          if (keyword != "include")
+            continue;
+          std::getline(words, name);
+          name = one_line(name);
+          name.erase(0, name.find_first_not_of(" \t"));
+          name.erase(name.find_last_not_of(" \t") + 1);
+          check_includes(name, chain);
+        }
+      chain.pop_back();
+    }
+  } // namespace
+
   void
   SceneParameters::read(const std::string              &prm_file,
                         const std::vector<std::string> &sets)
@@ -106,6 +157,8 @@ namespace livebridge
     std::ifstream in(prm_file);
     if (!std::filesystem::is_regular_file(prm_file) || !in)
       throw InputError(prm_file + ": cannot open the parameter file");
+    std::vector<std::string> chain;
+    check_includes(prm_file, chain);
     std::stringstream text;
     text << in.rdbuf();
     parse_from_string(text.str(), prm_file);
@@ -124,6 +177,10 @@ namespace livebridge
         slash == 0 || slash + 1 == path.size())
       throw InputError("--set '" + assignment +
                        "': expected the form \"Section/Name=value\"");
+    if (assignment.find('#', equal) != std::string::npos)
+      throw InputError("--set '" + assignment +
+                       "': a value cannot contain '#' (it starts a comment "
+                       "in a parameter file)");
     std::string       text, section;
     std::stringstream sections(path.substr(0, slash));
     unsigned int      depth = 0;
@@ -132,6 +189,11 @@ namespace livebridge
         text += "subsection " + one_line(section) + "\n";
         ++depth;
       }
+    std::string key;
+    for (std::stringstream again(path.substr(0, slash));
+         std::getline(again, section, '/');)
+      key += one_line(section) + "/";
+    overrides[key + one_line(path.substr(slash + 1))] = assignment;
     text += "set " + path.substr(slash + 1) + " = " +
             one_line(assignment.substr(equal + 1)) + "\n";
     for (unsigned int i = 0; i < depth; ++i)
@@ -142,7 +204,23 @@ namespace livebridge
   void
   SceneParameters::finalize()
   {
-    geometry.finalize(source_file);
+    geometry.finalize(origin("Geometry/Plate gap"));
+  }
+
+  std::string
+  SceneParameters::origin(const std::string &parameter) const
+  {
+    const auto it = overrides.find(parameter);
+    return it == overrides.end() ? source_file : "--set '" + it->second + "'";
+  }
+
+  void
+  throw_input_error(const SceneParameters &parameters,
+                    const std::string     &parameter,
+                    const std::string     &value,
+                    const std::string     &allowed)
+  {
+    throw_input_error(parameters.origin(parameter), parameter, value, allowed);
   }
 
   void

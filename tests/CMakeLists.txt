@@ -27,7 +27,15 @@ add_test(NAME parameter_docs
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_parameter_docs.sh
           $<TARGET_FILE:livebridge> ${CMAKE_SOURCE_DIR}
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# 60 s of mutated parameter files and command lines, fixed seed
+# (tests/fuzz_cli.py --budget N --seed S for a longer campaign)
+add_test(NAME cli_fuzz
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_cli.py
+          $<TARGET_FILE:livebridge> ${CMAKE_SOURCE_DIR} --seed 1 --budget 60
+          --timeout 120 --work ${CMAKE_CURRENT_BINARY_DIR}/output/cli_fuzz
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(cli_bad_input parameter_docs PROPERTIES LABELS "cli;fast")
+set_tests_properties(cli_fuzz PROPERTIES LABELS "cli;fast" TIMEOUT 400)
 
 # Phase-field core: GoogleTest with an MPI-initialising main, so
 # the same executable also runs under mpirun.

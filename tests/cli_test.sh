@@ -132,6 +132,105 @@ if [ "$rc" -eq 1 ] && grep -q "Newton failed" stderr &&
 else
   echo "FAIL [failed run keeps its outputs]: exit $rc, $(cat stderr)"; fail=1
 fi
+
+# Input that used to crash, hang or write: each a one-line error, exit 2,
+# nothing written.
+printf 'include self.prm\n' >self.prm
+printf 'include b.prm\n' >a.prm
+printf 'subsection Geometry\n  set Aggregate radius = 100\nend\ninclude a.prm\n' >b.prm
+expect_error "file that includes itself" "include cycle: self.prm -> self.prm" self.prm
+expect_error "files that include each other" "include cycle: a.prm -> b.prm -> a.prm" a.prm
+printf 'include nowhere.prm\n' >dangling.prm
+expect_error "include of a missing file" "dangling.prm: include nowhere.prm: cannot open" dangling.prm
+expect_error "'#' in a --set value" "a value cannot contain '#'" \
+  --set "Output/Directory=run#1" "$good"
+expect_error "--set error names the --set" "^livebridge: error: --set 'Mesh/File=/nope.msh': parameter Mesh/File = /nope.msh: no such file" \
+  --set "Mesh/File=/nope.msh" "$src/prm/small_bridge.prm"
+mkdir -p a_directory
+expect_error "directory as Mesh/File" "Mesh/File = a_directory: not a file" \
+  --set "Mesh/File=a_directory" "$src/prm/small_bridge.prm"
+printf '$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n4\n1 0 -50 0\n' >broken.msh
+expect_error "malformed .msh" "Mesh/File = broken.msh: not a readable gmsh mesh" \
+  --set "Mesh/File=broken.msh" "$src/prm/small_bridge.prm"
+printf '$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n4\n1 0 -50 0\n2 300 -50 0\n3 300 50 0\n4 0 50 0\n$EndNodes\n$Elements\n1\n1 3 2 0 1 1 2 3 4\n$EndElements\n' >gap100.msh
+expect_error "mesh whose plates are not the scene's" "Mesh/File = gap100.msh: its plates are at z = -50 and 50" \
+  --set "Mesh/File=gap100.msh" "$src/prm/small_bridge.prm"
+expect_error "mobility 0 with the double well" "Mobility = 0: must be > 0" \
+  --set "Phase field/Mobility=0" "$src/prm/verification/pfhub_bm1b.prm"
+expect_error "c_beta below c_alpha" "c_beta" \
+  --set "Phase field/c_beta=0.2" "$src/prm/verification/pfhub_bm1b.prm"
+expect_error "domain narrower than the aggregate" "Domain radius = 50: must exceed the initial bridge radius" \
+  --set "Geometry/Domain radius=50" "$src/prm/small_bridge.prm"
+expect_error "interface wider than the bridge" "Interface width = 40: must be below a quarter of the plate gap" \
+  --set "Phase field/Interface width=40" "$src/prm/small_bridge.prm"
+expect_error "plate gap of 1e-300" "Plate gap = 1e-300: must be 0" \
+  --set Model/Level=ode --set "Geometry/Plate gap=1e-300" "$good"
+expect_error "a million outputs" "Output/Interval = 1e-06: .* outputs, more than" \
+  --set "Output/Interval=1e-6" "$good"
+expect_error "Max level 20" "Mesh/Max level = 20: about .* cells" \
+  --set "Mesh/Max level=20" "$good"
+expect_error "3D Min level 8" "Mesh/Min level = 8: about .* cells" \
+  --set "Mesh/Min level=8" "$src/prm/verification/bridge_3d.prm"
+
+# An output directory that holds a run is refused; --overwrite replaces that
+# run's files and nothing else.
+rm -rf out
+"$exe" --output out --set Model/Level=ode "$good" >stdout 2>stderr
+touch out/stale_0001.vtu out/notes.txt
+"$exe" --output out --set Model/Level=ode "$good" >stdout 2>stderr
+rc=$?
+if [ "$rc" -eq 2 ] && grep -q "out: holds another run" stderr &&
+   [ "$(wc -l <stderr)" -eq 1 ] && [ -e out/stale_0001.vtu ]; then
+  echo "ok   [reused output directory refused]: $(cat stderr)"
+else
+  echo "FAIL [reused output directory refused]: exit $rc, $(cat stderr)"; fail=1
+fi
+if "$exe" --output out --overwrite --set Model/Level=ode "$good" >stdout 2>stderr &&
+   [ ! -e out/stale_0001.vtu ] && [ -e out/notes.txt ] && [ -s out/summary.json ]; then
+  echo "ok   [--overwrite replaces the run, keeps other files]"
+else
+  echo "FAIL [--overwrite replaces the run, keeps other files]: $(cat stderr)"; fail=1
+fi
+
+# A long series: one row per output, appended (2e5 rows).
+rm -rf out
+if "$exe" --output out --set Model/Level=ode --set "Time/End time=1e5" \
+     --set "Output/Interval=0.5" "$good" >stdout 2>stderr &&
+   [ "$(wc -l <out/timeseries.csv)" -eq 200002 ] &&
+   [ "$(tail -c 1 out/timeseries.csv | od -An -c | tr -d ' ')" = '\n' ]; then
+  echo "ok   [2e5 rows of timeseries.csv]"
+else
+  echo "FAIL [2e5 rows of timeseries.csv]: $(wc -l <out/timeseries.csv) lines, $(cat stderr)"; fail=1
+fi
+
+# SIGTERM and SIGINT stop a run between steps: the outputs are written,
+# summary.json says "interrupted", the exit code is 128 + the signal. A run
+# that lasts more than 5 s prints progress lines between its outputs, unless
+# --quiet.
+for sig in TERM INT; do
+  rm -rf out
+  "$exe" --output out $([ $sig = INT ] && echo --quiet) \
+    "$src/prm/verification/static_bridge.prm" >stdout 2>stderr &
+  pid=$!
+  sleep 7
+  kill -s $sig $pid
+  wait $pid
+  rc=$?
+  want=$([ $sig = TERM ] && echo 143 || echo 130)
+  progress=$(grep -c "^progress: t = " stdout)
+  if [ $sig = TERM ]; then progress_ok=$([ "$progress" -ge 1 ] && echo yes)
+  else progress_ok=$([ "$progress" -eq 0 ] && echo yes); fi
+  if [ "$rc" -eq "$want" ] && grep -q "interrupted by SIG$sig at t = " stderr &&
+     [ "$(wc -l <stderr)" -eq 1 ] &&
+     grep -q '"status": "interrupted"' out/summary.json &&
+     grep -q "\"failure_reason\": \"interrupted by SIG$sig" out/summary.json &&
+     [ -s out/solver_statistics.json ] && [ "$progress_ok" = yes ]; then
+    echo "ok   [SIG$sig: outputs written, exit $rc, $progress progress lines]: $(cat stderr)"
+  else
+    echo "FAIL [SIG$sig]: exit $rc (want $want), $progress progress lines, $(cat stderr)"; fail=1
+  fi
+done
+
 "$exe" --print-parameters | grep -q "Aggregate radius" || { echo "FAIL [--print-parameters]"; fail=1; }
 "$exe" --version | grep -q "livebridge" || { echo "FAIL [--version]"; fail=1; }
 "$exe" --help | grep -q "usage" || { echo "FAIL [--help]"; fail=1; }

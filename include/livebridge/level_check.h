@@ -15,7 +15,9 @@ namespace livebridge
    * parameter, its value and the level. Numerical parameters of another
    * level (mesh, time stepping, solver, film grid, nutrient and flow
    * models of the phase-field level at ode or quasistatic) are ignored by
-   * design and always legal. Writes nothing; call it before any output.
+   * design and always legal. At the phase-field level it also reads
+   * Mesh/File and checks that its plates are the scene's. Writes nothing;
+   * call it before any output.
    *
    * @param level ode | quasistatic | phasefield
    */
@@ -25,4 +27,9 @@ namespace livebridge
   /** The same for the scene's own Model/Level. */
   void
   check_level(const SceneParameters &parameters);
+
+  /** Mesh/File as given if it exists from the working directory, else
+   *  taken from the parameter file's directory if it exists there. */
+  std::string
+  resolved_mesh_file(const SceneParameters &parameters);
 } // namespace livebridge

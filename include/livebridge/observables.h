@@ -27,6 +27,9 @@ namespace livebridge
      *  stopped at rupture or at a steady state); summary.json reports it as
      *  status "failed" with this failure_reason. */
     std::string failure_reason;
+    /** The signal (SIGINT, SIGTERM) that stopped the run early, 0 if none;
+     *  summary.json reports it as status "interrupted". */
+    int interrupt_signal = 0;
   };
 
   /** Least-squares slope of y(t). Needs at least two distinct t. */

@@ -51,7 +51,8 @@ namespace livebridge
   public:
     explicit TimeSeriesWriter(std::string path);
 
-    /** Append a row and rewrite the file. */
+    /** Append a row to the file (the first row also writes the header and
+     * truncates the file). */
     void
     append(const ObservableRecord &record);
 

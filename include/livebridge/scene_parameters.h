@@ -11,6 +11,7 @@
 #include <livebridge/output.h>
 #include <livebridge/phase_field/parameters.h>
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -76,6 +77,11 @@ namespace livebridge
       return source_file;
     }
 
+    /** Where a parameter ("Section/Name") got its value: the --set that
+     *  overrode it ("--set 'Section/Name=value'") or the parameter file. */
+    std::string
+    origin(const std::string &parameter) const;
+
     ModelParameters     model;
     GeometryParameters  geometry;
     BiologyParameters   biology;
@@ -100,5 +106,15 @@ namespace livebridge
     finalize();
 
     std::string source_file = "<defaults>";
+    /** "Section/Name" -> the last --set assignment of it */
+    std::map<std::string, std::string> overrides;
   };
+
+  /** An InputError naming the parameter, its value, what is allowed, and
+   *  where the value came from (the parameter file or a --set). */
+  [[noreturn]] void
+  throw_input_error(const SceneParameters &parameters,
+                    const std::string     &parameter,
+                    const std::string     &value,
+                    const std::string     &allowed);
 } // namespace livebridge

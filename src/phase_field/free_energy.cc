@@ -328,7 +328,7 @@ namespace livebridge
           parameters.mechanics.contact_angle(),
           pf.obstacle_regularisation);
       if (!(pf.c_beta > pf.c_alpha))
-        throw_input_error(parameters.source(),
+        throw_input_error(parameters,
                           "Phase field/c_beta",
                           format_number(pf.c_beta),
                           "must exceed Phase field/c_alpha = " +

@@ -13,6 +13,7 @@
 #include <livebridge/phase_field/run.h>
 #include <livebridge/phase_field/run_output.h>
 #include <livebridge/phase_field/time_stepper.h>
+#include <livebridge/run_control.h>
 #include <livebridge/scene_driver.h>
 
 #include <cmath>
@@ -62,20 +63,7 @@ namespace livebridge
       s.reuse_factorisation   = pf.reuse_factorisation;
       s.newton_tolerance      = pf.newton_tolerance;
       s.max_newton            = pf.max_newton;
-      if (!s.mesh_file.empty() && !std::filesystem::exists(s.mesh_file))
-        {
-          const auto alt =
-            std::filesystem::path(parameters.source()).parent_path() /
-            s.mesh_file;
-          if (std::filesystem::exists(alt))
-            s.mesh_file = alt.string();
-          else
-            throw_input_error(parameters.source(),
-                              "Mesh/File",
-                              pf.mesh_file,
-                              "no such file (relative paths: from the working "
-                              "directory or the parameter file's directory)");
-        }
+      s.mesh_file             = resolved_mesh_file(parameters);
       return s;
     }
 
@@ -153,7 +141,9 @@ namespace livebridge
         const double t_end = parameters.time.end_time;
         const double every = parameters.output.interval;
         double       t = 0, last_dt = 0, next_output = every;
+        ProgressLine progress(log, t_end, root);
         const auto   record = [&]() {
+          progress.clear();
           out.final_shape = recorder.record(t, last_dt);
           rupture.check(out.final_shape, t, bridge.gap());
           if (!rupture.ruptured())
@@ -163,6 +153,7 @@ namespace livebridge
         };
         record();
         bool        stop = false, stopped_at_pinch_off = false;
+        int         interrupted = 0;
         std::string failure;
         while (!stop && t < t_end * (1 - 1e-12))
           try
@@ -179,6 +170,13 @@ namespace livebridge
               if (pf.max_steps > 0 &&
                   stepper.statistics().steps >= pf.max_steps)
                 stop = true;
+              if ((interrupted = interrupt_signal(comm)))
+                stop = true;
+              progress.update(t,
+                              last_dt,
+                              stepper.statistics().steps,
+                              stepper.statistics().rejected(),
+                              ch.n_cells());
               if (t >= next_output * (1 - 1e-12) || stop ||
                   t >= t_end * (1 - 1e-12))
                 {
@@ -217,6 +215,11 @@ namespace livebridge
         out.result.failure_reason =
           failure.empty() ? std::string()
                           : failure + " at t = " + format_number(t) + " h";
+        out.result.interrupt_signal = interrupted;
+        if (interrupted && failure.empty())
+          out.result.failure_reason = "interrupted by " +
+                                      signal_name(interrupted) +
+                                      " at t = " + format_number(t) + " h";
         out.result.steps                  = st.steps;
         out.result.max_mass_balance_error = recorder.max_mass_balance_error();
         out.max_energy_increase           = st.max_energy_increase;
