@@ -125,6 +125,8 @@ namespace
   /**
    * An output directory must be new, empty, or hold no run; with
    * --overwrite, the files of the run it holds are removed (nothing else).
+   * Rank 0 decides and tells the others, so that no rank sees the files
+   * another rank has begun to write.
    */
   void
   prepare_output_directory(const std::string &directory,
@@ -132,27 +134,29 @@ namespace
                            const bool         root)
   {
     namespace fs = std::filesystem;
-    using livebridge::InputError;
-    std::error_code error;
-    if (!fs::exists(directory, error))
-      return;
-    if (!fs::is_directory(directory, error))
-      throw InputError("--output " + directory + ": not a directory");
-    std::vector<fs::path> run_files;
-    for (const auto &entry : fs::directory_iterator(directory, error))
-      if (entry.is_regular_file(error) &&
-          is_run_file(entry.path().filename().string()))
-        run_files.push_back(entry.path());
-    if (run_files.empty())
-      return;
-    if (!overwrite)
-      throw InputError("--output " + directory + ": holds another run (" +
-                       run_files.front().filename().string() +
-                       "); choose a new directory or pass --overwrite");
+    std::string problem;
     if (root)
-      for (const auto &file : run_files)
-        fs::remove(file, error);
-    MPI_Barrier(MPI_COMM_WORLD);
+      {
+        std::error_code       error;
+        std::vector<fs::path> run_files;
+        if (fs::exists(directory, error) && !fs::is_directory(directory, error))
+          problem = "--output " + directory + ": not a directory";
+        else if (fs::exists(directory, error))
+          for (const auto &entry : fs::directory_iterator(directory, error))
+            if (entry.is_regular_file(error) &&
+                is_run_file(entry.path().filename().string()))
+              run_files.push_back(entry.path());
+        if (!run_files.empty() && !overwrite)
+          problem = "--output " + directory + ": holds another run (" +
+                    run_files.front().filename().string() +
+                    "); choose a new directory or pass --overwrite";
+        else
+          for (const auto &file : run_files)
+            fs::remove(file, error);
+      }
+    problem = dealii::Utilities::MPI::broadcast(MPI_COMM_WORLD, problem, 0);
+    if (!problem.empty())
+      throw livebridge::InputError(problem);
   }
 } // namespace
 
