@@ -3,8 +3,9 @@
 
 Each run takes a shipped scene (prm/ and prm/verification/), mutates its
 text or its command line (a value, a name, the structure, raw bytes, the
-options), shortens it (Time/End time and Output/Interval on the command
-line, before the mutations, so a mutation may undo them) and runs it in a
+options), shortens it (Time/End time, Output/Interval and at most three
+phase-field steps on the command line, before the mutations, so a mutation
+may undo them) and runs it in a
 fresh output directory. Only the contract is asserted:
 
   * the exit code is 0, 1 or 2 (no crash: no signal, no other code);
@@ -36,7 +37,8 @@ VALUES = ["", "-1", "0", "1", "2", "0.5", "1e300", "-1e300", "1e-300", "nan",
 OPTIONS = ["--set", "--output", "--overwrite", "--quiet", "--help",
            "--version", "--print-parameters", "--bogus", "-", "--set=",
            "--output=", ""]
-SHORT = ["--set", "Time/End time=0.02", "--set", "Output/Interval=0.01"]
+SHORT = ["--set", "Time/End time=0.02", "--set", "Output/Interval=0.01",
+         "--set", "Phase field/Time stepping/Maximum steps=3"]
 
 
 def mutate_text(rng, text):
@@ -76,7 +78,7 @@ def mutate_text(rng, text):
         else:
             lines.insert(i, "end")
         return "\n".join(lines), "structure: %s at line %d" % (action, i + 1)
-    data = bytearray(text.encode("utf-8"))
+    data = bytearray(text.encode("latin-1"))
     for _ in range(rng.randint(1, 8)):
         position = rng.randrange(len(data) + 1)
         data[position:position] = bytes([rng.randrange(256)])
@@ -138,7 +140,9 @@ def main():
     scenes = sorted(glob.glob(os.path.join(args.source_dir, "prm", "*.prm")) +
                     glob.glob(os.path.join(args.source_dir, "prm",
                                            "verification", "*.prm")))
-    texts = {s: open(s, encoding="utf-8").read() for s in scenes}
+    # latin-1 maps bytes to characters one to one: the files come back as
+    # they were, mutations included
+    texts = {s: open(s, encoding="latin-1").read() for s in scenes}
     shutil.rmtree(args.work, ignore_errors=True)
     exe = os.path.abspath(args.livebridge)
     start = time.monotonic()

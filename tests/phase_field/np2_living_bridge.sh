@@ -14,7 +14,10 @@ rm -rf "$work"
 mkdir -p "$work"
 # address space per process: a run of this size needs well under 1 GB; a
 # runaway allocation fails here instead of filling the machine
-ulimit -v 3000000
+# (not under AddressSanitizer, whose shadow memory reserves terabytes)
+if ! ldd "$exe" | grep -q libasan; then
+  ulimit -v 3000000
+fi
 # glibc fills freed memory with 0x55 (no per-thread cache, which it does
 # not fill): a read of a freed vector sees a garbage size every time, not
 # only when the heap happens to have reused it
