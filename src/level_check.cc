@@ -1,3 +1,4 @@
+#include <deal.II/base/numbers.h>
 #include <deal.II/grid/grid_in.h>
 #include <deal.II/grid/tria.h>
 
@@ -122,7 +123,7 @@ namespace livebridge
       const double b      = g.plate_gap();
       const bool   bridge =
         pf.shape == "compressed sphere" || pf.shape == "cylinder";
-      const double PI = 3.14159265358979323846;
+      using dealii::numbers::PI;
       const double R_bridge =
         pf.shape == "cylinder" && pf.cylinder_radius > 0
           ? pf.cylinder_radius
