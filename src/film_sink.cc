@@ -7,6 +7,7 @@
 #include <deal.II/fe/mapping_q1.h>
 
 #include <livebridge/film_sink.h>
+#include <livebridge/serialization.h>
 
 #include <algorithm>
 #include <cmath>
@@ -489,6 +490,67 @@ namespace livebridge
       return {};
     const auto &f = *films[plate];
     return f.at(accepted_time, f.front0, f.front_radius());
+  }
+
+  template <int dim>
+  void
+  FilmSink<dim>::save(CheckpointOut &ar) const
+  {
+    ar << accepted_time << step_end;
+    for (const auto &track : films)
+      {
+        const int kind = !track ? 0 : track->radial ? 1 : 2;
+        ar << kind;
+        if (!track)
+          continue;
+        if (track->radial)
+          ar << *track->radial;
+        else
+          ar << *track->planar;
+        ar << track->foot << track->t_start << track->detached << track->t0
+           << track->inflow0 << track->volume0 << track->grown0
+           << track->front0;
+      }
+  }
+
+  template <int dim>
+  void
+  FilmSink<dim>::load(CheckpointIn &ar)
+  {
+    ar >> accepted_time >> step_end;
+    for (auto &track : films)
+      {
+        int kind = 0;
+        ar >> kind;
+        track.reset();
+        if (kind == 0)
+          continue;
+        FilmTrack t;
+        // made as the scene makes them, then overwritten by the saved state
+        if (kind == 1)
+          {
+            t.radial.emplace(parameters.biology,
+                             parameters.film,
+                             0.0,
+                             4 * parameters.film.mesh_spacing);
+            ar >> *t.radial;
+          }
+        else
+          {
+            const double       dx = parameters.film.mesh_spacing;
+            const unsigned int n  = PlateFilm::cells_per_side(dx, dx);
+            t.planar.emplace(parameters.biology,
+                             parameters.film,
+                             dx,
+                             PlateFilm::Foot(std::size_t(n) * n, 0));
+            ar >> *t.planar;
+          }
+        ar >> t.foot >> t.t_start >> t.detached >> t.t0 >> t.inflow0 >>
+          t.volume0 >> t.grown0 >> t.front0;
+        track.emplace(std::move(t));
+      }
+    for (auto &track : saved_films)
+      track.reset();
   }
 
   template class FilmSink<2>;

@@ -7,6 +7,7 @@
 #include <livebridge/living_bridge.h>
 #include <livebridge/nutrient.h>
 #include <livebridge/plate_motion.h>
+#include <livebridge/serialization.h>
 
 namespace livebridge
 {
@@ -81,6 +82,33 @@ namespace livebridge
   LivingBridge<dim>::gap() const
   {
     return plates ? plates->gap() : initial_gap;
+  }
+
+  template <int dim>
+  void
+  LivingBridge<dim>::save(CheckpointOut &ar) const
+  {
+    std::vector<std::string> names;
+    for (const auto &term : terms)
+      names.push_back(term->name());
+    ar << names;
+    for (const auto &term : terms)
+      term->save(ar);
+  }
+
+  template <int dim>
+  void
+  LivingBridge<dim>::load(CheckpointIn &ar)
+  {
+    std::vector<std::string> names, here;
+    ar >> names;
+    for (const auto &term : terms)
+      here.push_back(term->name());
+    if (names != here)
+      throw std::runtime_error(
+        "the checkpoint holds other coupling terms than this scene");
+    for (auto &term : terms)
+      term->load(ar);
   }
 
   template <int dim>

@@ -3,6 +3,7 @@
  *
  *   livebridge [--set "Section/Name=value"]... [--output DIR [--overwrite]]
  *              FILE.prm
+ *   livebridge --resume DIR [--set "Time/End time=T"] [FILE.prm]
  *   livebridge --print-parameters | --help | --version
  *
  * Exit codes: 0 success, 1 the run failed, 2 bad input (nothing written),
@@ -10,6 +11,7 @@
  */
 #include <deal.II/base/mpi.h>
 
+#include <livebridge/checkpoint.h>
 #include <livebridge/input_error.h>
 #include <livebridge/level_check.h>
 #include <livebridge/run_control.h>
@@ -27,6 +29,7 @@ namespace
   const char *usage =
     "usage: livebridge [--set \"Section/Name=value\"]... [--output DIR "
     "[--overwrite]] FILE.prm\n"
+    "       livebridge --resume DIR [--set \"Time/End time=T\"] [FILE.prm]\n"
     "       livebridge --print-parameters | --help | --version\n"
     "\n"
     "Runs the scene in FILE.prm at the level given by Model/Level and writes\n"
@@ -37,6 +40,9 @@ namespace
     "                               that holds no run)\n"
     "  --overwrite                  reuse an output directory that holds a\n"
     "                               run: its files are removed first\n"
+    "  --resume DIR                 continue the run in DIR from its newest\n"
+    "                               checkpoint (DIR/parameters.prm, or\n"
+    "                               FILE.prm if given: the same physics)\n"
     "  --quiet                      no progress line between outputs\n"
     "  --print-parameters           every parameter with units and range\n"
     "  --help, --version\n"
@@ -46,7 +52,7 @@ namespace
   struct CommandLine
   {
     std::vector<std::string> sets;
-    std::string              output, prm_file;
+    std::string              output, prm_file, resume;
     bool help = false, version = false, print_parameters = false,
          overwrite = false, quiet = false;
   };
@@ -80,6 +86,10 @@ namespace
           cl.overwrite = true;
         else if (arg == "--quiet")
           cl.quiet = true;
+        else if (arg == "--resume")
+          cl.resume = value();
+        else if (arg.rfind("--resume=", 0) == 0)
+          cl.resume = arg.substr(9);
         else if (arg.rfind("--output=", 0) == 0)
           cl.output = arg.substr(9);
         else if (!arg.empty() && arg[0] == '-')
@@ -91,9 +101,13 @@ namespace
           throw InputError("command line: more than one parameter file (" +
                            cl.prm_file + ", " + arg + ")");
       }
-    if (!cl.help && !cl.version && !cl.print_parameters && cl.prm_file.empty())
+    if (!cl.help && !cl.version && !cl.print_parameters &&
+        cl.prm_file.empty() && cl.resume.empty())
       throw InputError("command line: no parameter file given (see "
                        "livebridge --help)");
+    if (!cl.resume.empty() && (!cl.output.empty() || cl.overwrite))
+      throw InputError("command line: --resume DIR continues the run in DIR; "
+                       "it takes no --output or --overwrite");
     return cl;
   }
 
@@ -143,8 +157,10 @@ namespace
           problem = "--output " + directory + ": not a directory";
         else if (fs::exists(directory, error))
           for (const auto &entry : fs::directory_iterator(directory, error))
-            if (entry.is_regular_file(error) &&
-                is_run_file(entry.path().filename().string()))
+            if ((entry.is_regular_file(error) &&
+                 is_run_file(entry.path().filename().string())) ||
+                (entry.is_directory(error) &&
+                 entry.path().filename() == "checkpoint"))
               run_files.push_back(entry.path());
         if (!run_files.empty() && !overwrite)
           problem = "--output " + directory + ": holds another run (" +
@@ -152,11 +168,56 @@ namespace
                     "); choose a new directory or pass --overwrite";
         else
           for (const auto &file : run_files)
-            fs::remove(file, error);
+            fs::remove_all(file, error);
       }
     problem = dealii::Utilities::MPI::broadcast(MPI_COMM_WORLD, problem, 0);
     if (!problem.empty())
       throw livebridge::InputError(problem);
+  }
+
+  /**
+   * The parameters of a resume: those the run in --resume DIR was started
+   * with (DIR/parameters.prm, or FILE.prm if given, with the --set
+   * overrides), refused if they change more than End time and the
+   * checkpoint interval, or if a phase-field run wrote no checkpoint.
+   */
+  void
+  check_resume(const CommandLine           &cl,
+               livebridge::SceneParameters &parameters,
+               const bool                   root)
+  {
+    namespace fs = std::filesystem;
+    using livebridge::InputError;
+    const std::string saved_file = cl.resume + "/parameters.prm";
+    if (!fs::is_regular_file(saved_file))
+      throw InputError("--resume " + cl.resume +
+                       ": no parameters.prm there (not a LiveBridge output "
+                       "directory)");
+    livebridge::SceneParameters saved;
+    saved.read(saved_file, {});
+    parameters.read(cl.prm_file.empty() ? saved_file : cl.prm_file, cl.sets);
+    livebridge::check_resumable(parameters, saved, saved_file);
+    livebridge::check_level(parameters);
+    if (parameters.model.level != "phasefield")
+      return; // a reduced level reruns (a second)
+    const std::string slot = livebridge::CheckpointStore::newest(cl.resume);
+    if (slot.empty())
+      throw InputError(
+        "--resume " + cl.resume + ": no complete checkpoint in " + cl.resume +
+        "/checkpoint (the run wrote none: Output/Checkpoint "
+        "interval = " +
+        std::to_string(saved.output.checkpoint_interval) + " min)");
+    double       t     = 0;
+    unsigned int ranks = 0;
+    livebridge::CheckpointStore::describe(slot, t, ranks);
+    const unsigned int here =
+      dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
+    if (root && ranks != here)
+      std::cout << "livebridge: the checkpoint was written on " << ranks
+                << " rank(s), resumed on " << here
+                << ": p4est repartitions the mesh (results agree to the "
+                   "solver tolerances, not bit for bit)"
+                << std::endl;
   }
 } // namespace
 
@@ -180,18 +241,28 @@ main(int argc, char **argv)
           return 0;
         }
       livebridge::SceneParameters parameters;
-      parameters.read(cl.prm_file, cl.sets);
-      const std::string dir =
-        cl.output.empty() ? default_output_directory(parameters) : cl.output;
-      livebridge::check_level(parameters);
-      prepare_output_directory(dir, cl.overwrite, root);
+      std::string                 dir;
+      if (cl.resume.empty())
+        {
+          parameters.read(cl.prm_file, cl.sets);
+          dir = cl.output.empty() ? default_output_directory(parameters)
+                                  : cl.output;
+          livebridge::check_level(parameters);
+          prepare_output_directory(dir, cl.overwrite, root);
+        }
+      else
+        {
+          dir = cl.resume;
+          check_resume(cl, parameters, root);
+        }
       livebridge::set_progress_line(!cl.quiet);
       livebridge::install_interrupt_handlers();
       const livebridge::RunResult result =
         livebridge::run_scene(parameters,
                               dir,
                               std::vector<std::string>(argv, argv + argc),
-                              root ? std::cout : std::clog);
+                              root ? std::cout : std::clog,
+                              !cl.resume.empty());
       if (result.interrupt_signal)
         {
           if (root)

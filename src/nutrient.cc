@@ -3,6 +3,7 @@
 
 #include <livebridge/nutrient.h>
 #include <livebridge/scene_parameters.h>
+#include <livebridge/serialization.h>
 
 namespace livebridge
 {
@@ -219,6 +220,21 @@ namespace livebridge
 
   template class NutrientSolver<2>;
   template class NutrientSolver<3>;
+  template <int dim>
+  void
+  NutrientGrowth<dim>::save(CheckpointOut &ar) const
+  {
+    ar << grown << pending;
+  }
+
+  template <int dim>
+  void
+  NutrientGrowth<dim>::load(CheckpointIn &ar)
+  {
+    ar >> grown >> pending;
+    needs_setup = true;
+  }
+
   template class NutrientGrowth<2>;
   template class NutrientGrowth<3>;
 } // namespace livebridge

@@ -30,6 +30,17 @@ namespace livebridge
                       "[h] Time between output steps (rows of timeseries.csv "
                       "and shape snapshots).",
                       Patterns::Double(1.0e-6, 1.0e5));
+    prm.add_parameter(
+      "Checkpoint interval",
+      checkpoint_interval,
+      "[min] Wall-clock time between checkpoints of a phase-field run "
+      "(OUTPUT_DIR/checkpoint/, two slots: a kill while one is written "
+      "leaves the other); livebridge --resume OUTPUT_DIR continues from the "
+      "newest. Also written on SIGINT/SIGTERM and, unless 0, at the end "
+      "(--resume --set 'Time/End time=T' extends a finished run). 0: only "
+      "on a signal. The reduced levels keep no checkpoints: a resume reruns "
+      "them (a second).",
+      Patterns::Double(0.0, 1.0e6));
     prm.leave_subsection();
   }
 
@@ -77,12 +88,25 @@ namespace livebridge
   }
 
   void
-  TimeSeriesWriter::append(const ObservableRecord &record)
+  TimeSeriesWriter::restore(const std::vector<ObservableRecord> &saved)
+  {
+    std::string text;
+    rows.clear();
+    for (const auto &r : saved)
+      {
+        text += row_text(r, rows.empty());
+        rows.push_back(r);
+      }
+    write_file_atomically(path, text);
+  }
+
+  std::string
+  TimeSeriesWriter::row_text(const ObservableRecord &record,
+                             const bool              with_header)
   {
     std::ostringstream out;
-    if (rows.empty())
+    if (with_header)
       out << header() << '\n';
-    rows.push_back(record);
     const auto cell = [&out](const std::optional<double> &v) {
       out << ',';
       if (v && std::isfinite(*v))
@@ -107,6 +131,14 @@ namespace livebridge
                           &r.V_tissue_um3})
       cell(*v);
     out << '\n';
+    return out.str();
+  }
+
+  void
+  TimeSeriesWriter::append(const ObservableRecord &record)
+  {
+    const std::string line = row_text(record, rows.empty());
+    rows.push_back(record);
     // One write(2) per row on a file opened for appending: a killed run
     // leaves whole rows, and a row costs the same however long the run.
     const int flags = O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC |
@@ -115,9 +147,8 @@ namespace livebridge
     if (fd < 0)
       throw std::runtime_error("cannot write " + path + ": " +
                                std::strerror(errno));
-    const std::string line    = out.str();
-    const ssize_t     written = ::write(fd, line.data(), line.size());
-    const int         error   = errno;
+    const ssize_t written = ::write(fd, line.data(), line.size());
+    const int     error   = errno;
     ::close(fd);
     if (written != static_cast<ssize_t>(line.size()))
       throw std::runtime_error("failed writing " + path + ": " +

@@ -4,6 +4,7 @@
 #include <deal.II/fe/fe_values.h>
 
 #include <livebridge/plate_motion.h>
+#include <livebridge/serialization.h>
 
 namespace livebridge
 {
@@ -64,6 +65,20 @@ namespace livebridge
         ch.stretch_gap(gap_before_step);
         current_gap = gap_before_step;
       }
+  }
+
+  template <int dim>
+  void
+  PlateMotion<dim>::save(CheckpointOut &ar) const
+  {
+    ar << current_gap << gap_before_step << strain_rate;
+  }
+
+  template <int dim>
+  void
+  PlateMotion<dim>::load(CheckpointIn &ar)
+  {
+    ar >> current_gap >> gap_before_step >> strain_rate;
   }
 
   template class PlateMotion<2>;

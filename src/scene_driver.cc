@@ -1,3 +1,4 @@
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/numbers.h>
 #include <deal.II/base/timer.h>
 
@@ -157,7 +158,8 @@ namespace livebridge
   run_scene(const SceneParameters          &parameters,
             const std::string              &output_directory,
             const std::vector<std::string> &command_line,
-            std::ostream                   &log)
+            std::ostream                   &log,
+            const bool                      resume)
   {
     dealii::Timer timer;
     RunResult     result;
@@ -165,13 +167,21 @@ namespace livebridge
     check_level(parameters);
     // Only now, with the input known to be good, touch the file system.
     std::filesystem::create_directories(output_directory);
+    if (resume && dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+      {
+        // the resumed run writes its own (a failure before it says so)
+        std::error_code error;
+        std::filesystem::remove(output_directory + "/summary.json", error);
+        std::filesystem::remove(output_directory + "/solver_statistics.json",
+                                error);
+      }
     write_run_record(parameters, output_directory, command_line);
     try
       {
         if (level == "ode")
           result = run_cylinder_model(parameters, output_directory);
         else if (level == "phasefield")
-          result = run_phase_field(parameters, output_directory);
+          result = run_phase_field(parameters, output_directory, resume);
         else
           result = run_quasistatic_model(parameters, output_directory);
       }

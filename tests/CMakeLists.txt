@@ -75,6 +75,16 @@ add_test(NAME pf.np2_living_bridge
 set_tests_properties(pf.np2_living_bridge PROPERTIES
   LABELS "phasefield;fast" PROCESSORS 2 TIMEOUT 300)
 
+# Checkpoint/restart: resumed runs (after SIGKILL at several points, on 1
+# and 2 ranks, after SIGTERM) give the rows of uninterrupted ones.
+add_test(NAME checkpoint_restart
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint_test.sh
+          ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:livebridge> ${CMAKE_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/output/checkpoint_restart
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(checkpoint_restart PROPERTIES
+  LABELS "phasefield;fast" PROCESSORS 2 TIMEOUT 600)
+
 # Sources formatted as .clang-format says.
 find_program(CLANG_FORMAT_EXECUTABLE clang-format)
 if(CLANG_FORMAT_EXECUTABLE)

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <livebridge/checkpoint.h>
+
 #include <livebridge/phase_field/cahn_hilliard.h>
 
 #include <array>
@@ -96,6 +98,17 @@ namespace livebridge
     /** Add this term's volumes and fronts. */
     virtual void
     add_books(CouplingBooks &) const
+    {
+    }
+    /** Write the state a resumed run needs (between steps) into a
+     *  checkpoint; a term whose fields follow from phi^n keeps nothing. */
+    virtual void
+    save(CheckpointOut &) const
+    {
+    }
+    /** Read what save() wrote. */
+    virtual void
+    load(CheckpointIn &)
     {
     }
   };

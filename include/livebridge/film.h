@@ -57,6 +57,14 @@ namespace livebridge
       return n_steps;
     }
 
+    /** The books (checkpoints). */
+    template <class Archive>
+    void
+    serialize(Archive &ar, const unsigned int)
+    {
+      ar &inflow &growth &initial &n_steps;
+    }
+
   protected:
     /** |V - V(0) - inflow - grown| / max(V, 1) for the film volume V. */
     double
@@ -142,6 +150,16 @@ namespace livebridge
     balance_error() const
     {
       return balance_error_of(volume());
+    }
+
+    /** The film's state and books (checkpoints); the grid spacing and
+     *  parameters come from the constructor. */
+    template <class Archive>
+    void
+    serialize(Archive &ar, const unsigned int version)
+    {
+      FilmBooks::serialize(ar, version);
+      ar &r &rho &root_node &t_film;
     }
 
   private:

@@ -42,6 +42,10 @@ namespace livebridge
     reject() override;
     void
     add_books(CouplingBooks &books) const override;
+    void
+    save(CheckpointOut &ar) const override;
+    void
+    load(CheckpointIn &ar) override;
 
     /** Volume grown in the films so far [µm^3]. */
     double

@@ -81,6 +81,13 @@ namespace livebridge
     double
     gap() const;
 
+    /** Every term's state, between steps (checkpoints). */
+    void
+    save(CheckpointOut &ar) const;
+    /** Read what save() wrote (the same scene: the same terms). */
+    void
+    load(CheckpointIn &ar);
+
   private:
     CouplingBooks
     books() const;

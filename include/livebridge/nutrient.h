@@ -129,6 +129,10 @@ namespace livebridge
     {
       books.grown_volume += grown;
     }
+    void
+    save(CheckpointOut &ar) const override;
+    void
+    load(CheckpointIn &ar) override;
 
   private:
     phase_field::CahnHilliard<dim> &ch;

@@ -16,6 +16,8 @@ namespace livebridge
     std::string directory = "";
     /** Interval between output steps [h]. */
     double interval = 1.0;
+    /** Wall clock between checkpoints [min]; 0: none (but on a signal). */
+    double checkpoint_interval = 30.0;
 
     void
     declare(dealii::ParameterHandler &prm);
@@ -43,8 +45,8 @@ namespace livebridge
   };
 
   /**
-   * The time series of a run, kept in memory and rewritten atomically at
-   * each output step.
+   * The time series of a run: kept in memory, each row appended to the
+   * file by one write.
    */
   class TimeSeriesWriter
   {
@@ -62,11 +64,20 @@ namespace livebridge
       return rows;
     }
 
+    /** Make @p rows the rows so far and rewrite the file with them
+     *  (atomically): a resumed run drops the rows after its checkpoint. */
+    void
+    restore(const std::vector<ObservableRecord> &rows);
+
     /** The header line of timeseries.csv. */
     static std::string
     header();
 
   private:
+    /** The CSV text of one row (after the header line if @p with_header). */
+    static std::string
+    row_text(const ObservableRecord &record, bool with_header);
+
     std::string                   path;
     std::vector<ObservableRecord> rows;
   };

@@ -204,6 +204,16 @@ namespace livebridge
     std::size_t
     foot_cells() const;
 
+    /** The film's state and books (checkpoints). */
+    template <class Archive>
+    void
+    serialize(Archive &ar, const unsigned int version)
+    {
+      FilmBooks::serialize(ar, version);
+      ar &dx &L &n &rho &dist &reach &ex_face &ey_face &foot &taken_volume
+        &geometry_window &geometry_travel &travel &t_film &i0 &i1 &j0 &j1;
+    }
+
   private:
     void
     step(double dt);

@@ -30,6 +30,10 @@ namespace livebridge
     finish(StepContext<dim> &step) override;
     void
     reject() override;
+    void
+    save(CheckpointOut &ar) const override;
+    void
+    load(CheckpointIn &ar) override;
 
     /** The current plate gap [µm]. */
     double

@@ -13,13 +13,18 @@ namespace livebridge
    * and run_info.json (write_run_record(), with @p command_line as the argv),
    * then timeseries.csv, summary.json and shape files into
    * @p output_directory, which is created if need be.
-   * Returns the run's result; prints a short summary on @p log.
+   * Returns the run's result; prints a short summary on @p log. With
+   * @p resume, the phase-field level continues from the newest checkpoint
+   * in @p output_directory; a reduced level runs again from t = 0 (it keeps
+   * no checkpoints: a run takes about a second, and recomputing gives the
+   * same rows bit for bit).
    */
   RunResult
   run_scene(const SceneParameters          &parameters,
             const std::string              &output_directory,
             const std::vector<std::string> &command_line,
-            std::ostream                   &log);
+            std::ostream                   &log,
+            bool                            resume = false);
 
   /**
    * Tissue volume of the initial condition [µm^3], from which the reduced

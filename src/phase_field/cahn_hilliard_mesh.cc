@@ -121,6 +121,15 @@ namespace livebridge
     void
     CahnHilliard<dim>::make_mesh()
     {
+      make_coarse_mesh();
+      triangulation.refine_global(settings.min_level);
+      setup_dofs();
+    }
+
+    template <int dim>
+    void
+    CahnHilliard<dim>::make_coarse_mesh()
+    {
       triangulation.clear();
       if (!settings.mesh_file.empty())
         {
@@ -144,8 +153,52 @@ namespace livebridge
         }
       else
         make_slab(triangulation, settings);
-      triangulation.refine_global(settings.min_level);
+    }
+
+    template <int dim>
+    void
+    CahnHilliard<dim>::save_checkpoint(const std::string &slot)
+    {
+      parallel::distributed::SolutionTransfer<dim, Vector> transfer(
+        dof_handler);
+      const std::vector<const Vector *> states = {&solution,
+                                                  &old_solution,
+                                                  &older_solution,
+                                                  &oldest_solution};
+      transfer.prepare_for_serialization(states);
+      triangulation.save(slot + "/mesh");
+    }
+
+    template <int dim>
+    void
+    CahnHilliard<dim>::load_checkpoint(const std::string &slot,
+                                       const double       gap,
+                                       const bool         history)
+    {
+      // the coarse mesh at the initial gap, the saved refinement, then the
+      // plates where they were (the mesh stretched affinely in z)
+      make_coarse_mesh();
+      triangulation.load(slot + "/mesh");
+      if (gap != settings.plate_gap)
+        stretch_gap(gap);
       setup_dofs();
+      parallel::distributed::SolutionTransfer<dim, Vector> transfer(
+        dof_handler);
+      std::vector<Vector>   owned(4, Vector(locally_owned, mpi_communicator));
+      std::vector<Vector *> targets;
+      for (auto &v : owned)
+        targets.push_back(&v);
+      transfer.deserialize(targets);
+      Vector *states[4] = {&solution,
+                           &old_solution,
+                           &older_solution,
+                           &oldest_solution};
+      for (unsigned int k = 0; k < 4; ++k)
+        {
+          constraints.distribute(owned[k]);
+          *states[k] = owned[k];
+        }
+      has_older = history;
     }
 
     template <int dim>

@@ -362,6 +362,21 @@ namespace livebridge
     }
 
     template <int dim>
+    void
+    CahnHilliard<dim>::forget_solver_state()
+    {
+      if (direct_solver_cache)
+        {
+          direct_solver_cache->solver.reset();
+          direct_solver_cache->valid    = false;
+          direct_solver_cache->factored = false;
+          direct_solver_cache->refactor = false;
+        }
+      if (block_preconditioner)
+        block_preconditioner->setup(dof_handler);
+    }
+
+    template <int dim>
     unsigned int
     CahnHilliard<dim>::solve_linear(Vector &update)
     {

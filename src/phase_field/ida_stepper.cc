@@ -6,6 +6,7 @@
 #include <deal.II/sundials/ida.h>
 
 #include <livebridge/phase_field/ida_stepper.h>
+#include <livebridge/serialization.h>
 
 #include <algorithm>
 #include <cmath>
@@ -60,6 +61,24 @@ namespace livebridge
         , last_residual_time(-1e300)
     {
       y = ch.current_solution();
+    }
+
+    template <int dim>
+    void
+    IdaStepper<dim>::save(CheckpointOut &ar) const
+    {
+      ar << stats << next_step << change << mean_step << energy_before
+         << initial_energy;
+    }
+
+    template <int dim>
+    void
+    IdaStepper<dim>::load(CheckpointIn &ar)
+    {
+      ar >> stats >> next_step >> change >> mean_step >> energy_before >>
+        initial_energy;
+      y          = ch.current_solution();
+      consistent = false;
     }
 
     template <int dim>

@@ -5,6 +5,7 @@
  */
 #include <deal.II/base/mpi.h>
 
+#include <livebridge/checkpoint.h>
 #include <livebridge/input_error.h>
 #include <livebridge/level_check.h>
 #include <livebridge/living_bridge.h>
@@ -15,11 +16,14 @@
 #include <livebridge/phase_field/time_stepper.h>
 #include <livebridge/run_control.h>
 #include <livebridge/scene_driver.h>
+#include <livebridge/serialization.h>
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 namespace livebridge
 {
@@ -88,10 +92,14 @@ namespace livebridge
         ch.set_max_level(settings.max_level);
       }
 
+      /** Identifies the layout of state.bin in a checkpoint slot. */
+      const std::string checkpoint_format = "livebridge phase field 1";
+
       template <int dim>
       Outcome
       simulate_dim(const SceneParameters &parameters,
                    const std::string     &dir,
+                   const bool             resume,
                    std::ostream          &log)
       {
         const MPI_Comm       comm = MPI_COMM_WORLD;
@@ -101,12 +109,48 @@ namespace livebridge
         CahnHilliard<dim>    ch(comm, settings);
         ch.make_mesh();
         choose_max_level(ch, settings, pf);
-        ShapeFrame frame;
-        frame.plate_gap     = settings.plate_gap;
-        frame.domain_radius = settings.domain_radius;
-        frame.axisymmetric  = settings.axisymmetric;
-        ch.set_initial_condition(
-          *create_initial_shape<dim>(parameters, *settings.energy, frame));
+
+        // A resume reads the loop's state and the core's first, the state
+        // of the modules once they exist (the same archive, in order).
+        double t = 0, last_dt = 0, next_output = parameters.output.interval;
+        std::string                         slot;
+        std::unique_ptr<std::istringstream> saved_bytes;
+        std::unique_ptr<CheckpointIn>       saved;
+        double initial_volume = 0, initial_energy = 0, volume_defect = 0;
+        if (resume)
+          {
+            slot = CheckpointStore::newest(dir);
+            if (slot.empty())
+              throw std::runtime_error("no complete checkpoint in " + dir +
+                                       "/checkpoint");
+            std::ifstream      in(slot + "/state.bin", std::ios::binary);
+            std::ostringstream bytes;
+            bytes << in.rdbuf();
+            saved_bytes = std::make_unique<std::istringstream>(bytes.str());
+            saved       = std::make_unique<CheckpointIn>(*saved_bytes);
+            std::string format;
+            double      gap     = 0;
+            bool        history = false;
+            *saved >> format;
+            if (format != checkpoint_format)
+              throw std::runtime_error(slot + "/state.bin is not a checkpoint "
+                                              "of this version");
+            *saved >> t >> last_dt >> next_output >> gap >> history >>
+              initial_volume >> initial_energy >> volume_defect;
+            ch.load_checkpoint(slot, gap, history);
+            if (root)
+              log << "resuming from " << slot << " at t = " << t << " h"
+                  << std::endl;
+          }
+        else
+          {
+            ShapeFrame frame;
+            frame.plate_gap     = settings.plate_gap;
+            frame.domain_radius = settings.domain_radius;
+            frame.axisymmetric  = settings.axisymmetric;
+            ch.set_initial_condition(
+              *create_initial_shape<dim>(parameters, *settings.energy, frame));
+          }
 
         LivingBridge<dim> bridge(parameters, ch, settings.plate_gap);
         RunRecorder<dim>  recorder(parameters, ch, bridge, dir, log);
@@ -136,11 +180,51 @@ namespace livebridge
         Outcome out;
         out.max_level      = settings.max_level;
         out.min_cell_size  = ch.min_cell_size();
-        out.initial_volume = ch.volume();
-        out.initial_energy = ch.energy();
-        const double t_end = parameters.time.end_time;
-        const double every = parameters.output.interval;
-        double       t = 0, last_dt = 0, next_output = every;
+        out.initial_volume = saved ? initial_volume : ch.volume();
+        out.initial_energy = saved ? initial_energy : ch.energy();
+        out.result.max_bridge_volume_defect = volume_defect;
+        if (saved)
+          {
+            bridge.load(*saved);
+            stepper.load(*saved);
+            recorder.load(*saved);
+            *saved >> rupture;
+            saved.reset();
+          }
+        const double    t_end = parameters.time.end_time;
+        const double    every = parameters.output.interval;
+        CheckpointStore store(dir, comm);
+        CheckpointClock clock(parameters.output.checkpoint_interval, comm);
+        // the state between two steps; the run then goes on as a run
+        // resumed from it would (no kept factorisation)
+        const auto checkpoint = [&]() {
+          const std::string slot = store.begin();
+          ch.save_checkpoint(slot);
+          if (root)
+            {
+              std::ostringstream bytes;
+              {
+                CheckpointOut ar(bytes);
+                const bool    history = ch.has_history();
+                const double  gap     = ch.plate_gap();
+                ar << checkpoint_format << t << last_dt << next_output << gap
+                   << history << out.initial_volume << out.initial_energy
+                   << out.result.max_bridge_volume_defect;
+                bridge.save(ar);
+                stepper.save(ar);
+                recorder.save(ar);
+                ar << rupture;
+              }
+              std::ofstream file(slot + "/state.bin", std::ios::binary);
+              file << bytes.str();
+              file.flush();
+              if (!file)
+                throw std::runtime_error("cannot write " + slot + "/state.bin");
+            }
+          store.commit(t);
+          ch.forget_solver_state();
+          clock.reset();
+        };
         ProgressLine progress(log, t_end, root);
         const auto   record = [&]() {
           progress.clear();
@@ -151,7 +235,8 @@ namespace livebridge
               std::max(out.result.max_bridge_volume_defect,
                        recorder.last_volume_defect());
         };
-        record();
+        if (!resume)
+          record();
         bool        stop = false, stopped_at_pinch_off = false;
         int         interrupted = 0;
         std::string failure;
@@ -170,15 +255,14 @@ namespace livebridge
               if (pf.max_steps > 0 &&
                   stepper.statistics().steps >= pf.max_steps)
                 stop = true;
-              if ((interrupted = interrupt_signal(comm)))
-                stop = true;
               progress.update(t,
                               last_dt,
                               stepper.statistics().steps,
                               stepper.statistics().rejected(),
                               ch.n_cells());
-              if (t >= next_output * (1 - 1e-12) || stop ||
-                  t >= t_end * (1 - 1e-12))
+              const bool at_output =
+                t >= next_output * (1 - 1e-12) || t >= t_end * (1 - 1e-12);
+              if (at_output || stop)
                 {
                   record();
                   while (next_output <= t * (1 + 1e-12))
@@ -186,6 +270,17 @@ namespace livebridge
                   if (rupture.ruptured() && parameters.model.stop_at_rupture)
                     stop = true;
                 }
+              if ((interrupted = interrupt_signal(comm)))
+                {
+                  // the checkpoint first: a resume drops the extra row of
+                  // the interrupted time
+                  checkpoint();
+                  if (!at_output && !stop)
+                    record();
+                  stop = true;
+                }
+              else if (!stop && t < t_end * (1 - 1e-12) && clock.due())
+                checkpoint();
             }
           catch (const std::runtime_error &e)
             {
@@ -206,6 +301,13 @@ namespace livebridge
                 }
               break;
             }
+
+        // a run that reached its end keeps its last state, so that
+        // --resume with a later Time/End time extends it
+        if (failure.empty() && !interrupted &&
+            parameters.output.checkpoint_interval > 0 &&
+            t >= t_end * (1 - 1e-12))
+          checkpoint();
 
         const StepStatistics &st     = stepper.statistics();
         out.records                  = recorder.records();
@@ -268,27 +370,30 @@ namespace livebridge
     Outcome
     simulate(const SceneParameters &parameters,
              const std::string     &output_directory,
-             std::ostream          &log)
+             std::ostream          &log,
+             const bool             resume)
     {
       if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
         std::filesystem::create_directories(output_directory);
       MPI_Barrier(MPI_COMM_WORLD);
       if (parameters.geometry.dimension == 3)
-        return simulate_dim<3>(parameters, output_directory, log);
-      return simulate_dim<2>(parameters, output_directory, log);
+        return simulate_dim<3>(parameters, output_directory, resume, log);
+      return simulate_dim<2>(parameters, output_directory, resume, log);
     }
   } // namespace phase_field
 
   RunResult
   run_phase_field(const SceneParameters &parameters,
-                  const std::string     &output_directory)
+                  const std::string     &output_directory,
+                  const bool             resume)
   {
     std::ostringstream quiet;
     const bool         root =
       dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
     return phase_field::simulate(parameters,
                                  output_directory,
-                                 root ? std::cout : quiet)
+                                 root ? std::cout : quiet,
+                                 resume)
       .result;
   }
 } // namespace livebridge

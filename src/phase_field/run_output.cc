@@ -5,8 +5,11 @@
 #include <deal.II/base/mpi.h>
 
 #include <livebridge/phase_field/run_output.h>
+#include <livebridge/serialization.h>
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <iomanip>
 #include <limits>
 
@@ -86,6 +89,43 @@ namespace livebridge
     RunRecorder<dim>::records() const
     {
       return root ? series.records() : rows_elsewhere;
+    }
+
+    template <int dim>
+    void
+    RunRecorder<dim>::save(CheckpointOut &ar) const
+    {
+      const std::vector<ObservableRecord> rows = records();
+      ar << rows << pvd << counter << V0 << max_balance_error << volume_defect
+         << wall_time();
+    }
+
+    template <int dim>
+    void
+    RunRecorder<dim>::load(CheckpointIn &ar)
+    {
+      std::vector<ObservableRecord> rows;
+      ar >> rows >> pvd >> counter >> V0 >> max_balance_error >>
+        volume_defect >> wall_before;
+      if (!root)
+        {
+          rows_elsewhere = std::move(rows);
+          return;
+        }
+      series.restore(rows);
+      write_pvd(directory + "/solution.pvd", pvd);
+      // the solution files of outputs after the checkpoint
+      namespace fs = std::filesystem;
+      std::error_code error;
+      for (const auto &entry : fs::directory_iterator(directory, error))
+        {
+          const std::string name = entry.path().filename().string();
+          unsigned int      n    = 0;
+          if (name.rfind("solution_", 0) == 0 &&
+              std::sscanf(name.c_str(), "solution_%u.", &n) == 1 &&
+              n >= counter)
+            fs::remove(entry.path(), error);
+        }
     }
 
     RuptureDetector::RuptureDetector(const bool   bridge_shape,

@@ -2,6 +2,7 @@
  * The step controller and the time stepper of the phase-field level.
  */
 #include <livebridge/phase_field/time_stepper.h>
+#include <livebridge/serialization.h>
 
 #include <algorithm>
 #include <cmath>
@@ -89,6 +90,36 @@ namespace livebridge
       // never below Minimum time step (a step of that size is accepted
       // whatever its error): Minimum = Maximum time step gives fixed steps
       dt = std::min(std::max(dt, min_dt), max_dt);
+    }
+
+    void
+    StepController::save(CheckpointOut &ar) const
+    {
+      ar << dt;
+    }
+
+    void
+    StepController::load(CheckpointIn &ar)
+    {
+      ar >> dt;
+    }
+
+    template <int dim>
+    void
+    TimeStepper<dim>::save(CheckpointOut &ar) const
+    {
+      controller.save(ar);
+      ar << scheme << stats << energy_before << initial_energy << change
+         << last_dt;
+    }
+
+    template <int dim>
+    void
+    TimeStepper<dim>::load(CheckpointIn &ar)
+    {
+      controller.load(ar);
+      ar >> scheme >> stats >> energy_before >> initial_energy >> change >>
+        last_dt;
     }
 
     template <int dim>

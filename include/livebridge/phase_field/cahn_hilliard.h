@@ -318,7 +318,35 @@ namespace livebridge
       void
       set_state(const Vector &y, const Vector &y_old);
 
+      /**
+       * @name Checkpoints (collective): the mesh and phi^n ... phi^{n-3}
+       * through Triangulation::save() and SolutionTransfer serialization.
+       */
+      /** Write them into the directory @p slot (files mesh*). */
+      void
+      save_checkpoint(const std::string &slot);
+      /** Replace mesh and states by those saved in @p slot; the plates are
+       *  then @p gap apart and @p history says whether phi^{n-1} is a
+       *  step's (has_history()). On as many ranks as saved or on another
+       *  number (p4est repartitions). */
+      void
+      load_checkpoint(const std::string &slot, double gap, bool history);
+      /** Does the state hold an accepted step's history? */
+      bool
+      has_history() const
+      {
+        return has_older;
+      }
+      /** Drop the kept factorisation and preconditioner, as a resumed run
+       *  starts without them: a run that wrote a checkpoint goes on as one
+       *  resumed from it would. */
+      void
+      forget_solver_state();
+
     private:
+      /** The coarse mesh (GridGenerator or Mesh/File) at the initial gap. */
+      void
+      make_coarse_mesh();
       void
       setup_dofs();
       /** The Newton system of the current step (the residual only, into

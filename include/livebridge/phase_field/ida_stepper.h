@@ -63,6 +63,12 @@ namespace livebridge
       {
         return stats;
       }
+      /** IDA restarts at every advance(): the next step size, the counters
+       *  and energies; a resumed run computes a consistent y' anew. */
+      void
+      save(CheckpointOut &ar) const override;
+      void
+      load(CheckpointIn &ar) override;
 
     private:
       const PhaseFieldParameters &parameters;

@@ -40,16 +40,23 @@ namespace livebridge
      * steps of the scene's time scheme to Time/End time (or to steady state),
      * output every Output/Interval into @p output_directory (solution.pvd,
      * .vtu/ .pvtu, timeseries.csv, summary.json, solver_statistics.json).
-     * Progress goes to @p log on rank 0.
+     * Progress goes to @p log on rank 0. A checkpoint (the mesh, every
+     * state with its history, the modules' state and the outputs so far)
+     * goes into output_directory/checkpoint every Output/Checkpoint
+     * interval and on SIGINT/SIGTERM; with @p resume the run continues from
+     * the newest one.
      */
     Outcome
     simulate(const SceneParameters &parameters,
              const std::string     &output_directory,
-             std::ostream          &log);
+             std::ostream          &log,
+             bool                   resume = false);
   } // namespace phase_field
 
-  /** The phase-field level (scene driver entry point). */
+  /** The phase-field level (scene driver entry point); @p resume: from the
+   *  newest checkpoint in @p output_directory. */
   RunResult
   run_phase_field(const SceneParameters &parameters,
-                  const std::string     &output_directory);
+                  const std::string     &output_directory,
+                  bool                   resume = false);
 } // namespace livebridge

@@ -58,12 +58,22 @@ namespace livebridge
       {
         return V0;
       }
-      /** The wall clock since the recorder was made [s]. */
+      /** The wall clock of the run [s]: since the recorder was made, plus
+       *  that of the run before a resume. */
       double
       wall_time() const
       {
-        return timer.wall_time();
+        return wall_before + timer.wall_time();
       }
+
+      /** The outputs written so far (rows, solution files, books) into a
+       *  checkpoint (the same on all ranks). */
+      void
+      save(CheckpointOut &ar) const;
+      /** Read what save() wrote: timeseries.csv and solution.pvd are
+       *  rewritten with the saved rows, later solution files removed. */
+      void
+      load(CheckpointIn &ar);
 
     private:
       const SceneParameters                      &parameters;
@@ -80,6 +90,7 @@ namespace livebridge
       double                                      V0;
       double                                      max_balance_error = 0;
       double                                      volume_defect     = 0;
+      double                                      wall_before       = 0;
     };
 
     /**
@@ -123,6 +134,14 @@ namespace livebridge
       tearing_gap_ratio() const
       {
         return gap_ratio;
+      }
+      /** Its state (checkpoints). */
+      template <class Archive>
+      void
+      serialize(Archive &ar, const unsigned int)
+      {
+        ar &has_ruptured &t_rupture &gap_ratio &has_previous &t_previous
+          &neck_previous &gap_previous;
       }
 
     private:

@@ -128,6 +128,14 @@ namespace livebridge
       void
       accept(double dt);
 
+      /** The history of accepted steps (checkpoints). */
+      template <class Archive>
+      void
+      serialize(Archive &ar, const unsigned int)
+      {
+        ar &previous &accepted;
+      }
+
     protected:
       std::array<double, 2> previous = {{0, 0}};
       unsigned long         accepted = 0;

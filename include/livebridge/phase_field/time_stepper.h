@@ -1,5 +1,6 @@
 #pragma once
 
+#include <livebridge/checkpoint.h>
 #include <livebridge/phase_field/cahn_hilliard.h>
 #include <livebridge/phase_field/parameters.h>
 #include <livebridge/phase_field/time_scheme.h>
@@ -60,6 +61,12 @@ namespace livebridge
       void
       after_acceptance(double dt, double factor);
 
+      /** The controller's step (checkpoints). */
+      void
+      save(CheckpointOut &ar) const;
+      void
+      load(CheckpointIn &ar);
+
     private:
       double dt, min_dt, max_dt, tolerance, max_growth;
     };
@@ -79,6 +86,14 @@ namespace livebridge
       rejected() const
       {
         return rejected_newton + rejected_error + rejected_energy;
+      }
+      template <class Archive>
+      void
+      serialize(Archive &ar, const unsigned int)
+      {
+        ar &steps &newton_iterations &linear_iterations &rejected_newton
+          &rejected_error &rejected_energy &remeshes &assembly_seconds
+            &solve_seconds &max_energy_increase;
       }
     };
 
@@ -126,6 +141,13 @@ namespace livebridge
       last_step() const = 0;
       virtual const StepStatistics &
       statistics() const = 0;
+      /** Write the integrator's history (step size, scheme history,
+       *  counters, energies) into a checkpoint. */
+      virtual void
+      save(CheckpointOut &ar) const = 0;
+      /** Read what save() wrote; the core holds the saved state already. */
+      virtual void
+      load(CheckpointIn &ar) = 0;
     };
 
     template <int dim>
@@ -163,6 +185,10 @@ namespace livebridge
       {
         return stats;
       }
+      void
+      save(CheckpointOut &ar) const override;
+      void
+      load(CheckpointIn &ar) override;
 
     private:
       const PhaseFieldParameters &parameters;
