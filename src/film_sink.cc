@@ -538,10 +538,10 @@ namespace livebridge
         else
           {
             const double       dx = parameters.film.mesh_spacing;
-            const unsigned int n  = PlateFilm::cells_per_side(dx, dx);
+            const unsigned int n  = PlateFilm::cells_per_side(10 * dx, dx);
             t.planar.emplace(parameters.biology,
                              parameters.film,
-                             dx,
+                             10 * dx,
                              PlateFilm::Foot(std::size_t(n) * n, 0));
             ar >> *t.planar;
           }

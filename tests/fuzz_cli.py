@@ -34,7 +34,7 @@ VALUES = ["", "-1", "0", "1", "2", "0.5", "1e300", "-1e300", "1e-300", "nan",
           "phasefield", "tissue", "double well", "tissue obstacle", "bdf2",
           "ida", "explicit euler", "cartesian", "3", "20", "x" * 300,
           "\u00b5m", "\\", "$HOME", "../..", "/", "/dev/null", "a\tb"]
-OPTIONS = ["--set", "--output", "--overwrite", "--quiet", "--help",
+OPTIONS = ["--set", "--output", "--overwrite", "--quiet", "--resume", "--help",
            "--version", "--print-parameters", "--bogus", "-", "--set=",
            "--output=", ""]
 SHORT = ["--set", "Time/End time=0.02", "--set", "Output/Interval=0.01",
@@ -99,8 +99,8 @@ def mutate_command_line(rng):
                 "Model/Level=" + rng.choice(VALUES),
                 "Nope/Nothing=1", "=", "/=", "Geometry/=1", "Geometry",
                 "Time/End time=" + rng.choice(VALUES)]))
-        elif option == "--output":
-            arguments.append(rng.choice(["", "/proc/nope", "out dir", "mutated.prm"]))
+        elif option in ("--output", "--resume"):
+            arguments.append(rng.choice(["", "/proc/nope", "out dir", "mutated.prm", "."]))
     return arguments, "options %r" % arguments
 
 
@@ -111,8 +111,8 @@ def run_one(exe, prm_text, arguments, directory, timeout):
         f.write(prm_text)
     out = os.path.join(directory, "out")
     command = [exe] + SHORT + arguments
-    if "--output" not in arguments and not any(
-            a.startswith("--output=") for a in arguments):
+    if not any(a in ("--output", "--resume") or a.startswith("--output=")
+               for a in arguments):
         command += ["--output", out]
     command.append("mutated.prm")
     start = time.monotonic()
