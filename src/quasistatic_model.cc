@@ -86,10 +86,37 @@ namespace livebridge
   {
     if (!have_limit)
       {
-        if (beyond_antisymmetric_limit(V_start))
+        bool beyond = false;
+        try
+          {
+            beyond = beyond_antisymmetric_limit(V_start);
+          }
+        catch (const std::runtime_error &)
+          {
+          } // no equilibrium of V_start: see below
+        if (beyond)
           throw std::runtime_error(
             "quasistatic: the start volume is beyond the stability limit");
-        limit      = young_laplace.stability_limit(shape(V_start));
+        // Below the fold where the stable branch ends there is no bridge of
+        // V_start: march down from a larger volume (the start then lies
+        // below the limit found, and the bridge ruptures at once).
+        double V = V_start;
+        for (unsigned int attempt = 0;; ++attempt)
+          try
+            {
+              limit = young_laplace.stability_limit(shape(V));
+              break;
+            }
+          catch (const std::runtime_error &)
+            {
+              if (attempt == 8)
+                throw;
+              V *= 1.25;
+            }
+        if (V > V_start && !(V_start < limit.volume))
+          throw std::runtime_error("quasistatic: no equilibrium of the start "
+                                   "volume, though above the stability "
+                                   "limit");
         have_limit = true;
       }
     return limit;
@@ -285,10 +312,22 @@ namespace livebridge
 
     // A bridge that starts beyond the antisymmetric limit (a cylinder with
     // b > pi R, say) ruptures at once; V_min is then not needed.
-    const bool stable_start = !model.beyond_antisymmetric_limit(V0);
+    // A start volume with no equilibrium at all (below the fold of the
+    // stable branch) is left to the stability limit, found from larger
+    // volumes.
+    bool stable_start = true;
+    try
+      {
+        stable_start = !model.beyond_antisymmetric_limit(V0);
+      }
+    catch (const std::runtime_error &)
+      {
+      }
     if (stable_start)
       model.stability_limit(V0);
-    const double r_contact_0 = model.shape(V0).contact_radius;
+    const double r_contact_0 =
+      model.shape(stable_start ? std::max(V0, model.minimum_volume(0.0)) : V0)
+        .contact_radius;
     // No stable bridge of volume V at b(t), or its neck is down to the
     // rupture radius.
     const auto broken = [&](const double t, const double V) {

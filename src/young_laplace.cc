@@ -236,6 +236,10 @@ namespace livebridge
           }
         if (!accepted)
           {
+            // no descent with a fresh Jacobian: round-off (accept if the
+            // residual is within the tolerance below) or a real stall
+            if (fresh && norm(F) <= 1e-11)
+              break;
             if (fresh)
               throw std::runtime_error(
                 "Young-Laplace shooting: Newton stalled at |F| = " +
@@ -452,24 +456,42 @@ namespace livebridge
         return 0.5 * (lo + hi);
       };
 
-    const double dR     = 0.01 * start.R1;
-    double       R_prev = start.R1;
-    double       a_prev = antisymmetric(R_prev);
-    double       d_prev = volume_slope(R_prev);
+    // Steps of 1 % of R1 (geometric: a flat bridge, R1 >> b, reaches its
+    // limit R1 ~ b/pi in a few hundred steps), halved where Newton fails
+    // (strongly non-wetting bridges bend sharply near the plates) and grown
+    // back after each success.
+    const double   max_step = 0.01, min_step = 1e-7;
+    double         step    = max_step;
+    double         R_prev  = start.R1;
+    double         a_prev  = antisymmetric(R_prev);
+    double         d_prev  = volume_slope(R_prev);
+    BridgeProfile  at_prev = guess;
+    StabilityLimit limit;
     if (d_prev <= 0)
       throw std::runtime_error("stability_limit: start is not on the "
                                "stable branch (dV/dR1 <= 0)");
-    BridgeProfile  at_prev = guess;
-    StabilityLimit limit;
     for (unsigned int i = 1;; ++i)
       {
-        const double R = start.R1 - i * dR;
-        if (R <= 1e-3 * b || i > 5000)
+        const double R = R_prev * (1 - step);
+        if (R <= 1e-3 * b || i > 20000)
           throw std::runtime_error("stability limit not found");
-        const double a          = antisymmetric(R);
-        const double d          = volume_slope(R);
-        const bool   anti_event = a * a_prev <= 0;
-        const bool   fold_event = d * d_prev <= 0;
+        double a = 0, d = 0;
+        try
+          {
+            a = antisymmetric(R);
+            d = volume_slope(R);
+          }
+        catch (const std::runtime_error &)
+          {
+            guess = at_prev;
+            step *= 0.5;
+            if (step < min_step)
+              throw;
+            continue;
+          }
+        step                  = std::min(max_step, 1.5 * step);
+        const bool anti_event = a * a_prev <= 0;
+        const bool fold_event = d * d_prev <= 0;
         if (anti_event || fold_event)
           {
             double R_anti = -1, R_fold = -1;

@@ -355,3 +355,28 @@ TEST(Quasistatic, CylinderInitialConditionSetsTheVolume)
         }
     }
 }
+
+TEST(Quasistatic, StartBelowTheFoldOfTheStableBranchRupturesAtOnce)
+{
+  // R0 = 180 µm at C = 0.05 (b = 342 µm) and 20°: the stable branch of this
+  // gap ends at a fold at V_min = 2.76e7 µm^3 > V0 = 2.44e7 µm^3, so no
+  // bridge of V0 exists and the run ruptures at t = 0 (a completed run, no
+  // failure). At 30° a stable bridge exists and survives the 10 h.
+  for (const double theta : {20.0, 30.0})
+    {
+      SceneParameters p;
+      p.geometry.aggregate_radius  = 180;
+      p.geometry.compression_ratio = 0.05;
+      p.geometry.finalize("test");
+      p.mechanics.contact_angle_degrees = theta;
+      p.time.end_time                   = 10;
+      const std::string dir             = scratch_directory("qs_fold_start");
+      const RunResult   r               = run_quasistatic_model(p, dir);
+      EXPECT_TRUE(r.failure_reason.empty()) << r.failure_reason;
+      EXPECT_EQ(r.ruptured, theta < 25) << "theta = " << theta;
+      if (r.ruptured)
+        {
+          EXPECT_EQ(r.t_rupture, 0.0);
+        }
+    }
+}

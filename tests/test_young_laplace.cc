@@ -128,3 +128,45 @@ TEST(YoungLaplace, StabilityLimitAgreesWithEigenvaluesOfSecondVariation)
                 << " um, eigenvalue zero at R1 = " << R_zero << '\n';
     }
 }
+
+// A flat bridge (b = 18 um, R1 = 657 um: C = 0.95 for R0 = 180 um) marches
+// down to its Plateau-Rayleigh limit R1 = b/pi, 1/100 of where it starts.
+// A strongly non-wetting bridge (150°), whose meridian bends sharply near
+// the plates, reaches its limit: the eigenvalue of the unstable parity
+// changes sign there. At 179° the family ends first, where the bridge has
+// become the sphere of diameter b touching both plates (V = pi b^3 / 6,
+// contact radius -> 0): the bridge detaches, stable to the end.
+TEST(YoungLaplace, StabilityLimitOfFlatAndNonWettingBridges)
+{
+  const double             V0 = 4.0 / 3.0 * PI * 180.0 * 180.0 * 180.0;
+  const YoungLaplaceBridge flat(18.0, degrees(90));
+  const StabilityLimit limit = flat.stability_limit(flat.solve_for_volume(V0));
+  EXPECT_EQ(limit.mode, "antisymmetric");
+  EXPECT_NEAR(18.0 / limit.R1, PI, 1e-4);
+
+  const YoungLaplaceBridge bridge(108.0, degrees(150));
+  const StabilityLimit l = bridge.stability_limit(bridge.solve_for_volume(V0));
+  ASSERT_LT(l.volume, V0);
+  const bool          symmetric = l.mode == "fold";
+  const double        dR        = 1e-3 * l.R1;
+  const BridgeProfile fatter =
+    bridge.solve_for_midplane_radius(l.R1 + dR, l.profile);
+  const BridgeProfile thinner =
+    bridge.solve_for_midplane_radius(l.R1 - dR, l.profile);
+  EXPECT_GT(bridge.lowest_eigenvalue(fatter, symmetric), 0) << l.mode;
+  EXPECT_LT(bridge.lowest_eigenvalue(thinner, symmetric), 0) << l.mode;
+
+  for (const double b : {252.0, 36.0})
+    {
+      const YoungLaplaceBridge nonwetting(b, degrees(179));
+      const StabilityLimit     end =
+        nonwetting.stability_limit(nonwetting.solve_for_volume(V0));
+      EXPECT_NEAR(end.volume, PI * b * b * b / 6, 2e-3 * end.volume)
+        << "b = " << b;
+      EXPECT_NEAR(end.R1, b / 2, 2e-3 * b) << "b = " << b;
+      const BridgeProfile near_end =
+        nonwetting.solve_for_midplane_radius(end.R1 * 1.001, end.profile);
+      EXPECT_GT(nonwetting.lowest_eigenvalue(near_end, false), 0);
+      EXPECT_GT(nonwetting.lowest_eigenvalue(near_end, true), 0);
+    }
+}
