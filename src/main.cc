@@ -8,6 +8,8 @@
  *
  * Exit codes: 0 success, 1 the run failed, 2 bad input (nothing written),
  * 128 + N stopped by signal N (SIGINT 130, SIGTERM 143; outputs written).
+ * An exception on some MPI ranks only aborts the job (MPI_Abort with the
+ * same code) instead of leaving the others waiting.
  */
 #include <deal.II/base/mpi.h>
 
@@ -19,9 +21,11 @@
 #include <livebridge/scene_parameters.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace
@@ -219,12 +223,68 @@ namespace
                    "solver tolerances, not bit for bit)"
                 << std::endl;
   }
+
+  /**
+   * End a failed run on every rank. If every rank failed (they reach this
+   * point within 10 s: a non-blocking barrier on a communicator of its own
+   * completes), rank 0 prints @p message and all return @p code. A rank
+   * that failed alone prints it and aborts the job: the other ranks wait
+   * in a collective call for it and would never return.
+   */
+  int
+  end_failed_run(const int          code,
+                 const std::string &message,
+                 const MPI_Comm     failure_comm)
+  {
+    int rank = 0, size = 1;
+    MPI_Comm_rank(failure_comm, &rank);
+    MPI_Comm_size(failure_comm, &size);
+    if (size > 1)
+      {
+        MPI_Request request;
+        MPI_Ibarrier(failure_comm, &request);
+        const auto start = std::chrono::steady_clock::now();
+        int        all   = 0;
+        while (!all && std::chrono::steady_clock::now() - start <
+                         std::chrono::seconds(10))
+          {
+            MPI_Test(&request, &all, MPI_STATUS_IGNORE);
+            if (!all)
+              std::this_thread::sleep_for(std::chrono::milliseconds(10));
+          }
+        if (!all)
+          {
+            std::cerr << message << " (on rank " << rank
+                      << " only: the job is aborted)" << std::endl;
+            MPI_Abort(MPI_COMM_WORLD, code);
+          }
+      }
+    if (rank == 0)
+      std::cerr << message << std::endl;
+    return code;
+  }
+
+  /** A duplicate of MPI_COMM_WORLD for end_failed_run(), freed before
+   *  MPI_Finalize. */
+  struct FailureCommunicator
+  {
+    MPI_Comm comm;
+    FailureCommunicator()
+    {
+      MPI_Comm_dup(MPI_COMM_WORLD, &comm);
+    }
+    ~FailureCommunicator()
+    {
+      MPI_Comm_free(&comm);
+    }
+  };
 } // namespace
 
 int
 main(int argc, char **argv)
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  const FailureCommunicator                failure;
   const bool                               root =
     dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
   try
@@ -275,15 +335,15 @@ main(int argc, char **argv)
     }
   catch (const livebridge::InputError &e)
     {
-      if (root)
-        std::cerr << "livebridge: error: " << e.what() << std::endl;
-      return 2;
+      return end_failed_run(2,
+                            std::string("livebridge: error: ") + e.what(),
+                            failure.comm);
     }
   catch (const std::exception &e)
     {
-      if (root)
-        std::cerr << "livebridge: run failed: "
-                  << livebridge::one_line(e.what()) << std::endl;
-      return 1;
+      return end_failed_run(1,
+                            "livebridge: run failed: " +
+                              livebridge::one_line(e.what()),
+                            failure.comm);
     }
 }

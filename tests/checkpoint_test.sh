@@ -11,10 +11,13 @@
 #     many ranks (to 1e-7: a checkpoint also drops the kept factorisation;
 #     measured 1e-10);
 #  3. SIGTERM: exit 143, status "interrupted", a checkpoint; resumed it
-#     finishes (here on 2 ranks what 1 rank wrote);
+#     finishes; resumed on 2 ranks from what 1 rank wrote, it finishes with
+#     the observables of 1 rank to 1e-5 (as np2_living_bridge: partitions
+#     differ in round-off, and dt by up to 1 %);
 #  4. a resume that changes the physics is refused (exit 2, one line,
 #     nothing written); one without a checkpoint too;
-#  5. a reduced level resumes by running again: the same rows.
+#  5. a reduced level resumes by running again: the same rows;
+#  6. an exception on one rank only aborts the job (exit 1), no hang.
 # Usage: checkpoint_test.sh MPIEXEC LIVEBRIDGE SOURCE_DIR WORK_DIR
 set -u
 mpiexec=$1
@@ -41,10 +44,11 @@ say_fail() {
 
 # The rows of two runs: identical text (but wall_s), or within a relative
 # tolerance; the summaries' observables too.
-compare() { # DIR_A DIR_B TOL
-  /usr/bin/python3 - "$1" "$2" "$3" <<'EOF'
+compare() { # DIR_A DIR_B TOL [COLUMNS TO SKIP]
+  /usr/bin/python3 - "$1" "$2" "$3" "${4:-}" <<'EOF'
 import csv, json, sys
 a, b, tol = sys.argv[1], sys.argv[2], float(sys.argv[3])
+skip = ["wall_s"] + sys.argv[4].split()
 def rows(d):
     with open(d + "/timeseries.csv") as f:
         return list(csv.DictReader(f))
@@ -54,7 +58,7 @@ if len(ra) != len(rb):
 worst, where = 0.0, None
 for x, y in zip(ra, rb):
     for k in x:
-        if k == "wall_s" or x[k] == y[k]:
+        if k in skip or x[k] == y[k]:
             continue
         if tol == 0 or not x[k] or not y[k]:
             sys.exit(f"{b}: {k} at t = {x['t_h']} h is {y[k]}, {a}: {x[k]}")
@@ -155,11 +159,15 @@ grep -q '"status": "interrupted"' term/summary.json ||
   say_fail "SIGTERM: summary.json does not say interrupted"
 [ -n "$(ls term/checkpoint/*/complete 2>/dev/null)" ] ||
   say_fail "SIGTERM: no checkpoint"
-timeout 300 "$mpiexec" -np 2 "$exe" --resume term >>term.log 2>&1 ||
-  say_fail "SIGTERM: the resume on 2 ranks failed"
-grep -q "written on 1 rank(s), resumed on 2" term.log ||
-  say_fail "SIGTERM: the rank change was not reported"
+cp -r term term_np2
+timeout 300 "$exe" --resume term >>term.log 2>&1 ||
+  say_fail "SIGTERM: the resume failed"
 compare ref term 1e-7 || fail=1
+timeout 300 "$mpiexec" -np 2 "$exe" --resume term_np2 >term_np2.log 2>&1 ||
+  say_fail "SIGTERM: the resume on 2 ranks failed"
+grep -q "written on 1 rank(s), resumed on 2" term_np2.log ||
+  say_fail "SIGTERM: the rank change was not reported"
+compare ref term_np2 1e-5 "dt_h n_dofs" || fail=1
 
 # 4. refused resumes: changed physics, no checkpoint
 before=$(md5sum extend/timeseries.csv)
@@ -183,6 +191,16 @@ rc=$?
   "$exe" --resume qs >>qs.log 2>&1 ||
   say_fail "quasistatic resume failed"
 compare qs_first qs 0 || fail=1
+
+# 6. an exception on one rank only (rank 0 cannot write timeseries.csv, a
+#    directory) ends the job with exit 1 instead of leaving rank 1 waiting
+mkdir -p lone/timeseries.csv
+timeout 120 "$mpiexec" -np 2 "$exe" "${base[@]}" --set "Time/End time=0.003" \
+  --output lone "$prm" >lone.log 2>&1
+rc=$?
+[ $rc = 1 ] || say_fail "an exception on rank 0 only: exit $rc (want 1; 124: hung)"
+grep -q "on rank 0 only" lone.log ||
+  say_fail "an exception on rank 0 only: not reported as such"
 
 [ $fail = 0 ] && echo "checkpoint test passed"
 exit $fail

@@ -51,6 +51,7 @@ expect_error "--set unparsable" "Doubling time" --set "Biology/Doubling time=fas
 expect_error "--set bad form" "Section/Name=value" --set "Aggregate radius" "$good"
 expect_error "unknown option" "--frobnicate" --frobnicate "$good"
 expect_error "no file" "no parameter file" 
+expect_error "--resume with --output" "takes no --output" --resume "$work"
 # A physics parameter that the level cannot honour, set to a value other than
 # its default (include/livebridge/level_check.h).
 expect_error "angle at ode" "Contact angle = 60: not available at Model/Level = ode" \
