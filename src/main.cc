@@ -136,6 +136,7 @@ namespace
     const std::string extension = fs::path(name).extension().string();
     return std::find(names.begin(), names.end(), name) != names.end() ||
            extension == ".vtu" || extension == ".pvtu" || extension == ".pvd" ||
+           extension == ".h5" || extension == ".xdmf" ||
            (name.size() > 1 && name[0] == '.' &&
             name.find(".tmp") != std::string::npos);
   }

@@ -31,6 +31,15 @@ namespace livebridge
                       "and shape snapshots).",
                       Patterns::Double(1.0e-6, 1.0e5));
     prm.add_parameter(
+      "Format",
+      format,
+      "Solution files of a phase-field run: 'vtu' (solution_NNNN.pvtu with "
+      "one .vtu per rank, listed in solution.pvd) or 'hdf5' (one "
+      "solution_NNNN.h5 per output for all ranks, written by parallel HDF5, "
+      "listed in solution.xdmf, which ParaView and VisIt open; for large "
+      "runs).",
+      Patterns::Selection("vtu|hdf5"));
+    prm.add_parameter(
       "Checkpoint interval",
       checkpoint_interval,
       "[min] Wall-clock time between checkpoints of a phase-field run "

@@ -85,6 +85,15 @@ add_test(NAME checkpoint_restart
 set_tests_properties(checkpoint_restart PROPERTIES
   LABELS "phasefield;fast" PROCESSORS 2 TIMEOUT 600)
 
+# Output/Format = hdf5 on 1 and 2 ranks, read back with h5py.
+add_test(NAME hdf5_output
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hdf5_output_test.sh
+          ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:livebridge> ${CMAKE_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/output/hdf5_output
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(hdf5_output PROPERTIES
+  LABELS "phasefield;fast" PROCESSORS 2 TIMEOUT 400)
+
 # Sources formatted as .clang-format says.
 find_program(CLANG_FORMAT_EXECUTABLE clang-format)
 if(CLANG_FORMAT_EXECUTABLE)

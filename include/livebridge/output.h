@@ -16,6 +16,9 @@ namespace livebridge
     std::string directory = "";
     /** Interval between output steps [h]. */
     double interval = 1.0;
+    /** Phase-field solution files: "vtu" (.vtu per rank, .pvtu, .pvd) or
+     *  "hdf5" (one .h5 per output, solution.xdmf). */
+    std::string format = "vtu";
     /** Wall clock between checkpoints [min]; 0: none (but on a signal). */
     double checkpoint_interval = 30.0;
 

@@ -521,18 +521,17 @@ namespace livebridge
     }
 
     template <int dim>
-    std::string
-    CahnHilliard<dim>::write_output(const std::string &directory,
-                                    const unsigned int counter,
-                                    const double       time) const
+    void
+    CahnHilliard<dim>::fill_data_out(DataOut<dim>          &data_out,
+                                     dealii::Vector<float> &rank,
+                                     dealii::Vector<float> &level) const
     {
-      DataOut<dim> data_out;
       data_out.attach_dof_handler(dof_handler);
       data_out.add_data_vector(solution,
                                std::vector<std::string>{"phi", "mu"},
                                DataOut<dim>::type_dof_data);
-      dealii::Vector<float> rank(triangulation.n_active_cells()),
-        level(triangulation.n_active_cells());
+      rank.reinit(triangulation.n_active_cells());
+      level.reinit(triangulation.n_active_cells());
       for (const auto &cell : triangulation.active_cell_iterators())
         if (cell->is_locally_owned())
           {
@@ -543,12 +542,50 @@ namespace livebridge
       data_out.add_data_vector(rank, "rank");
       data_out.add_data_vector(level, "level");
       data_out.build_patches(fe.degree);
+    }
+
+    template <int dim>
+    std::string
+    CahnHilliard<dim>::write_output(const std::string &directory,
+                                    const unsigned int counter,
+                                    const double       time) const
+    {
+      DataOut<dim>          data_out;
+      dealii::Vector<float> rank, level;
+      fill_data_out(data_out, rank, level);
       DataOutBase::VtkFlags flags;
       flags.time              = time;
       flags.compression_level = DataOutBase::VtkFlags::best_speed;
       data_out.set_flags(flags);
       return data_out.write_vtu_with_pvtu_record(
         directory + "/", "solution", counter, mpi_communicator, 4);
+    }
+
+    template <int dim>
+    void
+    CahnHilliard<dim>::write_hdf5_output(const std::string      &directory,
+                                         const unsigned int      counter,
+                                         const double            time,
+                                         std::vector<XDMFEntry> &entries) const
+    {
+      DataOut<dim>          data_out;
+      dealii::Vector<float> rank, level;
+      fill_data_out(data_out, rank, level);
+      // no merging of vertices: rank and level are cell data
+      DataOutBase::DataOutFilter filter(
+        DataOutBase::DataOutFilterFlags(false, true));
+      data_out.write_filtered_data(filter);
+      const std::string name =
+        "solution_" + Utilities::int_to_string(counter, 4) + ".h5";
+      data_out.write_hdf5_parallel(filter,
+                                   directory + "/" + name,
+                                   mpi_communicator);
+      entries.push_back(
+        data_out.create_xdmf_entry(filter, name, time, mpi_communicator));
+      // (deal.II writes the XDMF file from a DataOut that holds patches)
+      data_out.write_xdmf_file(entries,
+                               directory + "/solution.xdmf",
+                               mpi_communicator);
     }
 
     template class CahnHilliard<2>;

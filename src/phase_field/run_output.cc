@@ -70,10 +70,16 @@ namespace livebridge
         series.append(r);
       else
         rows_elsewhere.push_back(r);
-      pvd.emplace_back(t, ch.write_output(directory, counter++, t));
+      if (parameters.output.format == "hdf5")
+        {
+          ch.write_hdf5_output(directory, counter++, t, xdmf);
+        }
+      else
+        pvd.emplace_back(t, ch.write_output(directory, counter++, t));
       if (root)
         {
-          write_pvd(directory + "/solution.pvd", pvd);
+          if (!pvd.empty())
+            write_pvd(directory + "/solution.pvd", pvd);
           log << "t = " << std::setw(10) << t << " h  dt = " << std::setw(10)
               << dt << "  R1 = " << (m.R1 ? *m.R1 : -1)
               << "  r_c = " << (m.r_contact_top ? *m.r_contact_top : -1)
@@ -96,8 +102,8 @@ namespace livebridge
     RunRecorder<dim>::save(CheckpointOut &ar) const
     {
       const std::vector<ObservableRecord> rows = records();
-      ar << rows << pvd << counter << V0 << max_balance_error << volume_defect
-         << wall_time();
+      ar << rows << pvd << xdmf << counter << V0 << max_balance_error
+         << volume_defect << wall_time();
     }
 
     template <int dim>
@@ -105,7 +111,7 @@ namespace livebridge
     RunRecorder<dim>::load(CheckpointIn &ar)
     {
       std::vector<ObservableRecord> rows;
-      ar >> rows >> pvd >> counter >> V0 >> max_balance_error >>
+      ar >> rows >> pvd >> xdmf >> counter >> V0 >> max_balance_error >>
         volume_defect >> wall_before;
       if (!root)
         {
@@ -113,7 +119,9 @@ namespace livebridge
           return;
         }
       series.restore(rows);
-      write_pvd(directory + "/solution.pvd", pvd);
+      if (!pvd.empty())
+        write_pvd(directory + "/solution.pvd", pvd);
+      // solution.xdmf lists later outputs until the next output rewrites it
       // the solution files of outputs after the checkpoint
       namespace fs = std::filesystem;
       std::error_code error;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <deal.II/base/data_out_base.h>
 #include <deal.II/base/function.h>
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/point.h>
@@ -11,6 +12,7 @@
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
+#include <deal.II/numerics/data_out.h>
 
 #include <livebridge/phase_field/block_preconditioner.h>
 #include <livebridge/phase_field/free_energy.h>
@@ -208,6 +210,14 @@ namespace livebridge
       write_output(const std::string &directory,
                    unsigned int       counter,
                    double             time) const;
+      /** Write solution_NNNN.h5 (one file for all ranks, by parallel HDF5)
+       *  into directory, add its entry to @p entries and write
+       *  solution.xdmf (ParaView opens it) listing them all. */
+      void
+      write_hdf5_output(const std::string              &directory,
+                        unsigned int                    counter,
+                        double                          time,
+                        std::vector<dealii::XDMFEntry> &entries) const;
 
       /** L2 error of component c (0 phi, 1 mu), r-weighted in
        *  axisymmetric mode (without 2 pi). */
@@ -344,6 +354,12 @@ namespace livebridge
       forget_solver_state();
 
     private:
+      /** phi, mu, rank and level of the cells into @p data_out (patches
+       *  built); @p rank and @p level hold the cell data. */
+      void
+      fill_data_out(dealii::DataOut<dim>  &data_out,
+                    dealii::Vector<float> &rank,
+                    dealii::Vector<float> &level) const;
       /** The coarse mesh (GridGenerator or Mesh/File) at the initial gap. */
       void
       make_coarse_mesh();

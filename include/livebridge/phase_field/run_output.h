@@ -86,6 +86,7 @@ namespace livebridge
       TimeSeriesWriter                            series;
       std::vector<ObservableRecord>               rows_elsewhere;
       std::vector<std::pair<double, std::string>> pvd;
+      std::vector<dealii::XDMFEntry>              xdmf;
       unsigned int                                counter = 0;
       double                                      V0;
       double                                      max_balance_error = 0;

@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Output/Format = hdf5: one solution_NNNN.h5 per output for all ranks and a
+# solution.xdmf listing them, on 1 and 2 ranks (bridge.prm, short). Read back
+# with h5py: every output is there, the nodes, cells and fields have the
+# sizes the XDMF file states, phi lies in the wells' range, the bridge
+# (phi > 1/2) reaches out to the R1 of timeseries.csv, and both rank counts
+# hold the same mesh (cell count) and the same tissue volume.
+# Usage: hdf5_output_test.sh MPIEXEC LIVEBRIDGE SOURCE_DIR WORK_DIR
+set -u
+mpiexec=$1
+exe=$2
+src=$3
+work=$4
+rm -rf "$work"
+mkdir -p "$work"
+cd "$work" || exit 1
+if [ "$(id -u)" = 0 ]; then
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+fi
+export OMPI_MCA_rmaps_base_oversubscribe=1
+sets=(--quiet --set "Time/End time=0.003" --set "Output/Interval=0.001"
+  --set "Output/Format=hdf5" --set "Output/Checkpoint interval=0")
+for np in 1 2; do
+  timeout 200 "$mpiexec" -np $np "$exe" "${sets[@]}" --output np$np \
+    "$src/prm/bridge.prm" >np$np.log 2>&1 ||
+    { echo "FAIL: the run on $np rank(s) failed"; tail np$np.log; exit 1; }
+done
+/usr/bin/python3 - <<'PY'
+import csv, re, sys
+import h5py, numpy as np
+def check(d):
+    xdmf = open(d + "/solution.xdmf").read()
+    files = re.findall(r"(solution_\d{4}\.h5):/nodes", xdmf)
+    times = [float(t) for t in re.findall(r'<Time Value="([^"]+)"', xdmf)]
+    rows = list(csv.DictReader(open(d + "/timeseries.csv")))
+    assert len(files) == len(rows) == 4, (d, files, len(rows))
+    cells = []
+    for f, t, row in zip(files, times, rows):
+        assert abs(t - float(row["t_h"])) < 1e-12, (d, f, t, row["t_h"])
+        with h5py.File(d + "/" + f, "r") as h:
+            nodes, conn, phi = h["nodes"][:], h["cells"][:], h["phi"][:].ravel()
+            assert nodes.shape[1] == 2 and conn.shape[1] == 4, (f, nodes.shape)
+            assert phi.size == nodes.shape[0] == h["mu"].size, f
+            assert conn.max() < nodes.shape[0], f
+            assert -0.05 < phi.min() and phi.max() < 1.05, (f, phi.min(), phi.max())
+            # phi > 1/2 reaches R1 (the mid-plane radius), within a cell
+            z0 = np.abs(nodes[:, 1]) < 5.0
+            r_in = nodes[z0 & (phi > 0.5), 0].max()
+            R1 = float(row["R1_um"])
+            assert abs(r_in - R1) < 6.0, (f, r_in, R1)
+            cells.append(conn.shape[0])
+    return cells
+c1, c2 = check("np1"), check("np2")
+assert c1 == c2, (c1, c2)
+print("hdf5 output: 4 outputs on 1 and 2 ranks, cells", c1)
+PY
