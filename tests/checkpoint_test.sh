@@ -86,9 +86,12 @@ print(f"{b}: {len(rb)} rows as {a}" +
 EOF
 }
 
-# 0. the uninterrupted run
+# 0. the uninterrupted run; its wall time sets when the others are killed
+start=$(date +%s.%N)
 "$exe" "${base[@]}" --set "Time/End time=$t_end" --output ref "$prm" \
   >ref.log 2>&1 || { echo "FAIL: the reference run failed"; tail ref.log; exit 1; }
+wall=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')
+at() { awk -v w="$wall" -v f="$1" 'BEGIN { print w * f }'; } # a share of it
 
 # 1. half, then extended by --resume
 half=$(awk -v t=$t_end 'BEGIN { print t / 2 }')
@@ -143,14 +146,14 @@ kill_and_resume() { # NAME NP REFERENCE DELAY...
   echo "$name: killed $kills times, resumed $resumed times"
   compare "$reference" "$name" 1e-7 || fail=1
 }
-kill_and_resume kill_np1 1 ref 2.5 4
-kill_and_resume kill_np2 2 ref_np2 3 4.5
+kill_and_resume kill_np1 1 ref "$(at 0.35)" "$(at 0.55)"
+kill_and_resume kill_np2 2 ref_np2 "$(at 0.45)" "$(at 0.65)"
 
 # 3. SIGTERM: a checkpoint and status interrupted; resumed on 2 ranks
 setsid "$exe" "${base[@]}" --set "Time/End time=$t_end" \
   --set "Output/Checkpoint interval=0" --output term "$prm" >term.log 2>&1 &
 pid=$!
-sleep 3
+sleep "$(at 0.4)"
 kill -TERM $pid
 wait $pid
 rc=$?
