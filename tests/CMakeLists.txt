@@ -94,6 +94,15 @@ add_test(NAME hdf5_output
 set_tests_properties(hdf5_output PROPERTIES
   LABELS "phasefield;fast" PROCESSORS 2 TIMEOUT 400)
 
+# The stability workflow (Snakemake) on a small grid at the reduced levels.
+add_test(NAME workflow_stability
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow_test.sh
+          $<TARGET_FILE:livebridge> ${CMAKE_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/output/workflow_stability
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(workflow_stability PROPERTIES
+  LABELS "cli;fast" PROCESSORS 2 TIMEOUT 300)
+
 # Sources formatted as .clang-format says.
 find_program(CLANG_FORMAT_EXECUTABLE clang-format)
 if(CLANG_FORMAT_EXECUTABLE)
