@@ -86,6 +86,14 @@ namespace livebridge
 
   template <int dim>
   void
+  LivingBridge<dim>::add_output(dealii::DataOut<dim> &data_out)
+  {
+    for (auto &term : terms)
+      term->add_output(data_out);
+  }
+
+  template <int dim>
+  void
   LivingBridge<dim>::save(CheckpointOut &ar) const
   {
     std::vector<std::string> names;

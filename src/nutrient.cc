@@ -222,6 +222,40 @@ namespace livebridge
   template class NutrientSolver<3>;
   template <int dim>
   void
+  NutrientGrowth<dim>::add_output(DataOut<dim> &data_out)
+  {
+    // c is quasi-static on phi^n: solve it as the next step will (the
+    // mesh may have changed since the last step)
+    if (needs_setup)
+      {
+        nutrient.setup();
+        needs_setup = false;
+      }
+    const auto &dofs  = ch.get_dof_handler();
+    const auto &phase = ch.current_solution();
+    nutrient.solve(dofs, phase, 0);
+    std::vector<double> growth;
+    nutrient.growth_at(dofs, phase, ch.cell_quadrature(), growth);
+    const unsigned int nq = ch.cell_quadrature().size();
+    cell_growth.reinit(ch.get_triangulation().n_active_cells());
+    for (const auto &cell : dofs.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          double sum = 0;
+          for (unsigned int k = 0; k < nq; ++k)
+            sum += growth[cell->active_cell_index() * nq + k];
+          cell_growth(cell->active_cell_index()) = sum / nq;
+        }
+    data_out.add_data_vector(nutrient.dof_handler(),
+                             nutrient.solution(),
+                             "nutrient_c");
+    data_out.add_data_vector(cell_growth,
+                             "growth_rate_per_h",
+                             DataOut<dim>::type_cell_data);
+  }
+
+  template <int dim>
+  void
   NutrientGrowth<dim>::save(CheckpointOut &ar) const
   {
     ar << grown << pending;

@@ -2,7 +2,8 @@
 # Output/Format = hdf5: one solution_NNNN.h5 per output for all ranks and a
 # solution.xdmf listing them, on 1 and 2 ranks (bridge.prm, short). Read back
 # with h5py: every output is there, the nodes, cells and fields have the
-# sizes the XDMF file states, phi lies in the wells' range, the bridge
+# sizes the XDMF file states, phi lies in the wells' range, the nutrient in
+# [0, 1] and the growth rate in [0, 1/t_d], the bridge
 # (phi > 1/2) reaches out to the R1 of timeseries.csv, and both rank counts
 # hold the same mesh (cell count) and the same tissue volume.
 # Usage: hdf5_output_test.sh MPIEXEC LIVEBRIDGE SOURCE_DIR WORK_DIR
@@ -25,14 +26,18 @@ for np in 1 2; do
     "$src/prm/bridge.prm" >np$np.log 2>&1 ||
     { echo "FAIL: the run on $np rank(s) failed"; tail np$np.log; exit 1; }
 done
-/usr/bin/python3 - <<'PY'
+/usr/bin/python3 - "$src/postprocess" <<'PY'
 import csv, re, sys
 import h5py, numpy as np
+sys.path.insert(0, sys.argv[1])
+import livebridge_io as lio
 def check(d):
     xdmf = open(d + "/solution.xdmf").read()
     files = re.findall(r"(solution_\d{4}\.h5):/nodes", xdmf)
     times = [float(t) for t in re.findall(r'<Time Value="([^"]+)"', xdmf)]
     rows = list(csv.DictReader(open(d + "/timeseries.csv")))
+    alpha = 1 / lio.read_parameters(d + "/parameters.prm").float(
+        "Biology/Doubling time")
     assert len(files) == len(rows) == 4, (d, files, len(rows))
     cells = []
     for f, t, row in zip(files, times, rows):
@@ -43,6 +48,11 @@ def check(d):
             assert phi.size == nodes.shape[0] == h["mu"].size, f
             assert conn.max() < nodes.shape[0], f
             assert -0.05 < phi.min() and phi.max() < 1.05, (f, phi.min(), phi.max())
+            # the living bridge's fields: the nutrient (1 in the medium's
+            # far field) and the growth rate (>= 0, at most alpha = 1/t_d)
+            c, g = h["nutrient_c"][:].ravel(), h["growth_rate_per_h"][:].ravel()
+            assert 0 <= c.min() and abs(c.max() - 1) < 1e-9, (f, c.min(), c.max())
+            assert 0 <= g.min() and 0 < g.max() <= alpha * (1 + 1e-12), (f, g.max())
             # phi > 1/2 reaches R1 (the mid-plane radius), within a cell
             z0 = np.abs(nodes[:, 1]) < 5.0
             r_in = nodes[z0 & (phi > 0.5), 0].max()

@@ -99,11 +99,15 @@ if command -v mpirun >/dev/null; then
   else bad "run_info.json on 2 ranks" "$msg $(cat stderr)"; fi
 fi
 
-# A run that fails keeps the record: at theta = 179° the quasi-static shapes
-# cannot be continued from the cylinder (exit 1).
-"$exe" --output failed --set Model/Level=quasistatic \
-  --set "Mechanics/Contact angle=179" "$src/prm/bridge.prm" \
-  >stdout 2>stderr
+# A run that fails keeps the record: explicit Euler far beyond its step
+# limit diverges (exit 1).
+"$exe" --quiet --output failed \
+  --set "Phase field/Time stepping/Scheme=explicit euler" \
+  --set "Phase field/Time stepping/Initial time step=5" \
+  --set "Phase field/Time stepping/Minimum time step=5" \
+  --set "Phase field/Time stepping/Maximum time step=5" \
+  --set "Time/End time=50" --set "Output/Interval=10" \
+  "$src/prm/verification/pfhub_bm1b.prm" >stdout 2>stderr
 rc=$?
 if [ "$rc" -eq 1 ] && [ -s failed/parameters.prm ] &&
    [ -s failed/run_info.json ]; then

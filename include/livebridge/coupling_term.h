@@ -1,5 +1,7 @@
 #pragma once
 
+#include <deal.II/numerics/data_out.h>
+
 #include <livebridge/checkpoint.h>
 
 #include <livebridge/phase_field/cahn_hilliard.h>
@@ -98,6 +100,12 @@ namespace livebridge
     /** Add this term's volumes and fronts. */
     virtual void
     add_books(CouplingBooks &) const
+    {
+    }
+    /** Add this term's fields to the solution files of an output (the
+     *  vectors must stay valid until the patches are built). */
+    virtual void
+    add_output(dealii::DataOut<dim> &)
     {
     }
     /** Write the state a resumed run needs (between steps) into a

@@ -81,6 +81,10 @@ namespace livebridge
     double
     gap() const;
 
+    /** Every term's fields into the solution files of an output. */
+    void
+    add_output(dealii::DataOut<dim> &data_out);
+
     /** Every term's state, between steps (checkpoints). */
     void
     save(CheckpointOut &ar) const;

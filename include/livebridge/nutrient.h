@@ -129,6 +129,11 @@ namespace livebridge
     {
       books.grown_volume += grown;
     }
+    /** The nutrient c (of the medium's level) on phi^n as `nutrient_c`
+     *  and the growth rate Gamma [1/h] per cell (mean over its quadrature
+     *  points) as `growth_rate_per_h`. */
+    void
+    add_output(dealii::DataOut<dim> &data_out) override;
     void
     save(CheckpointOut &ar) const override;
     void
@@ -137,7 +142,9 @@ namespace livebridge
   private:
     phase_field::CahnHilliard<dim> &ch;
     NutrientSolver<dim>             nutrient;
-    bool                            needs_setup = true;
+    /** Gamma per cell for the output being written. */
+    dealii::Vector<float> cell_growth;
+    bool                  needs_setup = true;
     /** Volume grown in accepted steps, and in the prepared one [µm^3]. */
     double grown = 0, pending = 0;
   };

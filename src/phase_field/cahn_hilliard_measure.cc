@@ -522,9 +522,11 @@ namespace livebridge
 
     template <int dim>
     void
-    CahnHilliard<dim>::fill_data_out(DataOut<dim>          &data_out,
-                                     dealii::Vector<float> &rank,
-                                     dealii::Vector<float> &level) const
+    CahnHilliard<dim>::fill_data_out(
+      DataOut<dim>                              &data_out,
+      dealii::Vector<float>                     &rank,
+      dealii::Vector<float>                     &level,
+      const std::function<void(DataOut<dim> &)> &more) const
     {
       data_out.attach_dof_handler(dof_handler);
       data_out.add_data_vector(solution,
@@ -541,18 +543,22 @@ namespace livebridge
           }
       data_out.add_data_vector(rank, "rank");
       data_out.add_data_vector(level, "level");
+      if (more)
+        more(data_out);
       data_out.build_patches(fe.degree);
     }
 
     template <int dim>
     std::string
-    CahnHilliard<dim>::write_output(const std::string &directory,
-                                    const unsigned int counter,
-                                    const double       time) const
+    CahnHilliard<dim>::write_output(
+      const std::string                         &directory,
+      const unsigned int                         counter,
+      const double                               time,
+      const std::function<void(DataOut<dim> &)> &more) const
     {
       DataOut<dim>          data_out;
       dealii::Vector<float> rank, level;
-      fill_data_out(data_out, rank, level);
+      fill_data_out(data_out, rank, level, more);
       DataOutBase::VtkFlags flags;
       flags.time              = time;
       flags.compression_level = DataOutBase::VtkFlags::best_speed;
@@ -563,14 +569,16 @@ namespace livebridge
 
     template <int dim>
     void
-    CahnHilliard<dim>::write_hdf5_output(const std::string      &directory,
-                                         const unsigned int      counter,
-                                         const double            time,
-                                         std::vector<XDMFEntry> &entries) const
+    CahnHilliard<dim>::write_hdf5_output(
+      const std::string                         &directory,
+      const unsigned int                         counter,
+      const double                               time,
+      std::vector<XDMFEntry>                    &entries,
+      const std::function<void(DataOut<dim> &)> &more) const
     {
       DataOut<dim>          data_out;
       dealii::Vector<float> rank, level;
-      fill_data_out(data_out, rank, level);
+      fill_data_out(data_out, rank, level, more);
       // no merging of vertices: rank and level are cell data
       DataOutBase::DataOutFilter filter(
         DataOutBase::DataOutFilterFlags(false, true));

@@ -22,7 +22,7 @@ namespace livebridge
     template <int dim>
     RunRecorder<dim>::RunRecorder(const SceneParameters   &parameters,
                                   const CahnHilliard<dim> &ch,
-                                  const LivingBridge<dim> &bridge,
+                                  LivingBridge<dim>       &bridge,
                                   const std::string       &directory,
                                   std::ostream            &log)
         : parameters(parameters)
@@ -70,12 +70,15 @@ namespace livebridge
         series.append(r);
       else
         rows_elsewhere.push_back(r);
+      const auto more = [this](DataOut<dim> &data_out) {
+        bridge.add_output(data_out);
+      };
       if (parameters.output.format == "hdf5")
         {
-          ch.write_hdf5_output(directory, counter++, t, xdmf);
+          ch.write_hdf5_output(directory, counter++, t, xdmf, more);
         }
       else
-        pvd.emplace_back(t, ch.write_output(directory, counter++, t));
+        pvd.emplace_back(t, ch.write_output(directory, counter++, t, more));
       if (root)
         {
           if (!pvd.empty())

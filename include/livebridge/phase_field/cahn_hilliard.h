@@ -207,17 +207,21 @@ namespace livebridge
       /** Write solution_NNNN.vtu/.pvtu into directory; returns the pvtu name.
        */
       std::string
-      write_output(const std::string &directory,
-                   unsigned int       counter,
-                   double             time) const;
+      write_output(
+        const std::string                                 &directory,
+        unsigned int                                       counter,
+        double                                             time,
+        const std::function<void(dealii::DataOut<dim> &)> &more = {}) const;
       /** Write solution_NNNN.h5 (one file for all ranks, by parallel HDF5)
        *  into directory, add its entry to @p entries and write
        *  solution.xdmf (ParaView opens it) listing them all. */
       void
-      write_hdf5_output(const std::string              &directory,
-                        unsigned int                    counter,
-                        double                          time,
-                        std::vector<dealii::XDMFEntry> &entries) const;
+      write_hdf5_output(
+        const std::string                                 &directory,
+        unsigned int                                       counter,
+        double                                             time,
+        std::vector<dealii::XDMFEntry>                    &entries,
+        const std::function<void(dealii::DataOut<dim> &)> &more = {}) const;
 
       /** L2 error of component c (0 phi, 1 mu), r-weighted in
        *  axisymmetric mode (without 2 pi). */
@@ -354,12 +358,15 @@ namespace livebridge
       forget_solver_state();
 
     private:
-      /** phi, mu, rank and level of the cells into @p data_out (patches
-       *  built); @p rank and @p level hold the cell data. */
+      /** phi, mu, rank and level of the cells and what @p more adds (the
+       *  coupling terms' fields) into @p data_out, patches built; @p rank
+       *  and @p level hold the cell data. */
       void
-      fill_data_out(dealii::DataOut<dim>  &data_out,
-                    dealii::Vector<float> &rank,
-                    dealii::Vector<float> &level) const;
+      fill_data_out(
+        dealii::DataOut<dim>                              &data_out,
+        dealii::Vector<float>                             &rank,
+        dealii::Vector<float>                             &level,
+        const std::function<void(dealii::DataOut<dim> &)> &more) const;
       /** The coarse mesh (GridGenerator or Mesh/File) at the initial gap. */
       void
       make_coarse_mesh();

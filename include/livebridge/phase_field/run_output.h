@@ -29,7 +29,7 @@ namespace livebridge
     public:
       RunRecorder(const SceneParameters   &parameters,
                   const CahnHilliard<dim> &ch,
-                  const LivingBridge<dim> &bridge,
+                  LivingBridge<dim>       &bridge,
                   const std::string       &directory,
                   std::ostream            &log);
 
@@ -78,7 +78,7 @@ namespace livebridge
     private:
       const SceneParameters                      &parameters;
       const CahnHilliard<dim>                    &ch;
-      const LivingBridge<dim>                    &bridge;
+      LivingBridge<dim>                          &bridge;
       const std::string                           directory;
       std::ostream                               &log;
       const bool                                  root;
