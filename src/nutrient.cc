@@ -184,8 +184,8 @@ namespace livebridge
   }
 
   template <int dim>
-  void
-  NutrientGrowth<dim>::prepare(StepContext<dim> &step)
+  std::vector<double>
+  NutrientGrowth<dim>::solve_growth()
   {
     if (needs_setup)
       {
@@ -197,8 +197,16 @@ namespace livebridge
     nutrient.solve(dofs, phase, 0);
     std::vector<double> growth;
     nutrient.growth_at(dofs, phase, ch.cell_quadrature(), growth);
-    pending      = step.dt * ch.integrate_source(growth);
-    auto &source = step.source();
+    return growth;
+  }
+
+  template <int dim>
+  void
+  NutrientGrowth<dim>::prepare(StepContext<dim> &step)
+  {
+    const std::vector<double> growth = solve_growth();
+    pending                          = step.dt * ch.integrate_source(growth);
+    auto &source                     = step.source();
     for (std::size_t k = 0; k < growth.size(); ++k)
       source[k] += growth[k];
   }
@@ -226,17 +234,9 @@ namespace livebridge
   {
     // c is quasi-static on phi^n: solve it as the next step will (the
     // mesh may have changed since the last step)
-    if (needs_setup)
-      {
-        nutrient.setup();
-        needs_setup = false;
-      }
-    const auto &dofs  = ch.get_dof_handler();
-    const auto &phase = ch.current_solution();
-    nutrient.solve(dofs, phase, 0);
-    std::vector<double> growth;
-    nutrient.growth_at(dofs, phase, ch.cell_quadrature(), growth);
-    const unsigned int nq = ch.cell_quadrature().size();
+    const std::vector<double> growth = solve_growth();
+    const auto               &dofs   = ch.get_dof_handler();
+    const unsigned int        nq     = ch.cell_quadrature().size();
     cell_growth.reinit(ch.get_triangulation().n_active_cells());
     for (const auto &cell : dofs.active_cell_iterators())
       if (cell->is_locally_owned())

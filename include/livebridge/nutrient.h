@@ -140,6 +140,11 @@ namespace livebridge
     load(CheckpointIn &ar) override;
 
   private:
+    /** Solve c on phi^n (setting the field up after a mesh change) and
+     *  return Gamma at the quadrature points. */
+    std::vector<double>
+    solve_growth();
+
     phase_field::CahnHilliard<dim> &ch;
     NutrientSolver<dim>             nutrient;
     /** Gamma per cell for the output being written. */
