@@ -1,10 +1,13 @@
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_dgq.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/solver_cg.h>
 #include <deal.II/lac/sparsity_tools.h>
 #include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/numerics/data_component_interpretation.h>
 #include <deal.II/numerics/vector_tools.h>
 
 #include <livebridge/darcy.h>
@@ -251,6 +254,63 @@ namespace livebridge
     const auto &quad  = ch.cell_quadrature();
     darcy.solve(dofs, phase, step.transport.source, quad, korteweg);
     darcy.velocity(dofs, phase, quad, korteweg, step.transport.velocity);
+  }
+
+  template <int dim>
+  void
+  DarcyFlow<dim>::add_output(DataOut<dim>           &data_out,
+                             const StepContext<dim> &step)
+  {
+    data_out.add_data_vector(darcy.dof_handler(),
+                             darcy.pressure(),
+                             "darcy_pressure_kPa");
+    const auto &u = step.transport.velocity;
+    if (u.empty())
+      return;
+    // u at the quadrature points, projected cell by cell onto DGQ_k^dim
+    // (local mass matrices: no global solve, exact for u in DGQ_k)
+    const auto        &quad = ch.cell_quadrature();
+    const unsigned int nq   = quad.size();
+    if (!velocity_fe)
+      velocity_fe = std::make_unique<FESystem<dim>>(
+        FE_DGQ<dim>(ch.get_dof_handler().get_fe().degree), dim);
+    velocity_dofs.reinit(ch.get_triangulation());
+    velocity_dofs.distribute_dofs(*velocity_fe);
+    velocity_field.reinit(velocity_dofs.locally_owned_dofs(),
+                          ch.communicator());
+    FEValues<dim> fv(*velocity_fe, quad, update_values | update_JxW_values);
+    const unsigned int n = velocity_fe->n_dofs_per_cell();
+    FullMatrix<double> mass(n, n);
+    Vector<double>     rhs(n), local(n);
+    for (const auto &cell : velocity_dofs.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          fv.reinit(cell);
+          mass                    = 0;
+          rhs                     = 0;
+          const std::size_t first = cell->active_cell_index() * nq;
+          for (unsigned int q = 0; q < nq; ++q)
+            for (unsigned int i = 0; i < n; ++i)
+              {
+                const unsigned int ci =
+                  velocity_fe->system_to_component_index(i).first;
+                const double vi = fv.shape_value(i, q) * fv.JxW(q);
+                rhs(i) += u[first + q][ci] * vi;
+                for (unsigned int j = 0; j < n; ++j)
+                  if (velocity_fe->system_to_component_index(j).first == ci)
+                    mass(i, j) += vi * fv.shape_value(j, q);
+              }
+          mass.gauss_jordan();
+          mass.vmult(local, rhs);
+          cell->set_dof_values(local, velocity_field);
+        }
+    velocity_field.compress(VectorOperation::insert);
+    data_out.add_data_vector(
+      velocity_dofs,
+      velocity_field,
+      std::vector<std::string>(dim, "darcy_velocity_um_per_h"),
+      std::vector<DataComponentInterpretation::DataComponentInterpretation>(
+        dim, DataComponentInterpretation::component_is_part_of_vector));
   }
 
   template class DarcySolver<2>;

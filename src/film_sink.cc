@@ -6,12 +6,16 @@
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q1.h>
 
+#include <livebridge/film_output.h>
 #include <livebridge/film_sink.h>
+#include <livebridge/output.h>
 #include <livebridge/serialization.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <sstream>
 
 namespace livebridge
 {
@@ -334,6 +338,74 @@ namespace livebridge
   template <int dim>
   void
   FilmSink<dim>::prepare(StepContext<dim> &step)
+  {
+    if (!step.for_output)
+      {
+        add_film_step(step);
+        return;
+      }
+    const std::vector<double> before = step.source();
+    add_film_step(step);
+    const auto &after = step.source();
+    output_sink.resize(after.size());
+    for (std::size_t k = 0; k < after.size(); ++k)
+      output_sink[k] = before[k] - after[k];
+  }
+
+  template <int dim>
+  void
+  FilmSink<dim>::add_output(DataOut<dim> &data_out, const StepContext<dim> &)
+  {
+    const unsigned int nq = ch.cell_quadrature().size();
+    cell_sink.reinit(ch.get_triangulation().n_active_cells());
+    for (const auto &cell : ch.get_dof_handler().active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          double sum = 0;
+          for (unsigned int k = 0; k < nq; ++k)
+            sum += output_sink[cell->active_cell_index() * nq + k];
+          cell_sink(cell->active_cell_index()) = sum / nq;
+        }
+    data_out.add_data_vector(cell_sink,
+                             "film_sink_per_h",
+                             DataOut<dim>::type_cell_data);
+  }
+
+  template <int dim>
+  std::vector<typename CouplingTerm<dim>::SeriesFile>
+  FilmSink<dim>::write_series(const std::string &directory,
+                              const unsigned int counter,
+                              const double       t) const
+  {
+    std::vector<typename CouplingTerm<dim>::SeriesFile> files;
+    const bool root = Utilities::MPI::this_mpi_process(ch.communicator()) == 0;
+    const double                     h     = parameters.biology.film_thickness;
+    const std::array<std::string, 2> names = {{"film_bottom", "film_top"}};
+    for (unsigned int plate = 0; plate < 2; ++plate)
+      {
+        if (!films[plate])
+          continue;
+        char file[64];
+        std::snprintf(
+          file, sizeof(file), "%s_%04u.vtu", names[plate].c_str(), counter);
+        files.push_back({names[plate], file});
+        if (!root)
+          continue;
+        const double       z = (plate == 0 ? -0.5 : 0.5) * ch.plate_gap();
+        const auto        &f = *films[plate];
+        std::ostringstream vtu;
+        if (f.radial)
+          write_radial_film_vtu<dim>(*f.radial, z, h, t, vtu);
+        else
+          write_plate_film_vtu(*f.planar, z, h, t, vtu);
+        write_file_atomically(directory + "/" + file, vtu.str());
+      }
+    return files;
+  }
+
+  template <int dim>
+  void
+  FilmSink<dim>::add_film_step(StepContext<dim> &step)
   {
     const double t  = step.t;
     const double dt = step.dt;

@@ -86,10 +86,38 @@ namespace livebridge
 
   template <int dim>
   void
-  LivingBridge<dim>::add_output(dealii::DataOut<dim> &data_out)
+  LivingBridge<dim>::add_output(dealii::DataOut<dim> &data_out,
+                                const double          t,
+                                const double          dt)
   {
+    output_step            = StepContext<dim>();
+    output_step.t          = t;
+    output_step.dt         = dt;
+    output_step.for_output = true;
+    output_step.n_points =
+      std::size_t(ch.get_triangulation().n_active_cells()) *
+      ch.cell_quadrature().size();
     for (auto &term : terms)
-      term->add_output(data_out);
+      term->prepare(output_step);
+    for (auto &term : terms)
+      term->finish(output_step);
+    for (auto &term : terms)
+      term->add_output(data_out, output_step);
+    for (auto &term : terms)
+      term->reject();
+  }
+
+  template <int dim>
+  std::vector<typename CouplingTerm<dim>::SeriesFile>
+  LivingBridge<dim>::write_series(const std::string &directory,
+                                  const unsigned int counter,
+                                  const double       t) const
+  {
+    std::vector<typename CouplingTerm<dim>::SeriesFile> files;
+    for (const auto &term : terms)
+      for (auto &f : term->write_series(directory, counter, t))
+        files.push_back(std::move(f));
+    return files;
   }
 
   template <int dim>

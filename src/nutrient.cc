@@ -204,9 +204,11 @@ namespace livebridge
   void
   NutrientGrowth<dim>::prepare(StepContext<dim> &step)
   {
-    const std::vector<double> growth = solve_growth();
-    pending                          = step.dt * ch.integrate_source(growth);
-    auto &source                     = step.source();
+    std::vector<double> growth = solve_growth();
+    pending                    = step.dt * ch.integrate_source(growth);
+    if (step.for_output)
+      output_growth = growth;
+    auto &source = step.source();
     for (std::size_t k = 0; k < growth.size(); ++k)
       source[k] += growth[k];
   }
@@ -230,13 +232,13 @@ namespace livebridge
   template class NutrientSolver<3>;
   template <int dim>
   void
-  NutrientGrowth<dim>::add_output(DataOut<dim> &data_out)
+  NutrientGrowth<dim>::add_output(DataOut<dim> &data_out,
+                                  const StepContext<dim> &)
   {
-    // c is quasi-static on phi^n: solve it as the next step will (the
-    // mesh may have changed since the last step)
-    const std::vector<double> growth = solve_growth();
-    const auto               &dofs   = ch.get_dof_handler();
-    const unsigned int        nq     = ch.cell_quadrature().size();
+    // c and Gamma as prepare() solved them on phi^n for the output
+    const std::vector<double> &growth = output_growth;
+    const auto                &dofs   = ch.get_dof_handler();
+    const unsigned int         nq     = ch.cell_quadrature().size();
     cell_growth.reinit(ch.get_triangulation().n_active_cells());
     for (const auto &cell : dofs.active_cell_iterators())
       if (cell->is_locally_owned())

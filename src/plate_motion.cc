@@ -25,7 +25,13 @@ namespace livebridge
   void
   PlateMotion<dim>::prepare(StepContext<dim> &step)
   {
-    gap_before_step               = current_gap;
+    gap_before_step = current_gap;
+    if (step.for_output)
+      {
+        // the velocity of the plates now; the mesh stays where it is
+        strain_rate = speed / current_gap;
+        return;
+      }
     const double new_gap          = initial_gap + speed * (step.t + step.dt);
     step.transport.old_mass_scale = current_gap / new_gap;
     strain_rate                   = speed / new_gap;

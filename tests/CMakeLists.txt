@@ -94,6 +94,16 @@ add_test(NAME hdf5_output
 set_tests_properties(hdf5_output PROPERTIES
   LABELS "phasefield;fast" PROCESSORS 2 TIMEOUT 400)
 
+# The fields of a living bridge's solution files, its film series and the
+# pictures drawn from them (postprocess/pictures.py).
+add_test(NAME pictures
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pictures_test.sh
+          $<TARGET_FILE:livebridge> ${CMAKE_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/output/pictures
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(pictures PROPERTIES
+  LABELS "phasefield;fast" TIMEOUT 400)
+
 # The stability workflow (Snakemake) on a small grid at the reduced levels.
 add_test(NAME workflow_stability
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow_test.sh

@@ -25,6 +25,9 @@ namespace livebridge
     double                      t = 0, dt = 0;
     std::size_t                 n_points = 0;
     phase_field::Transport<dim> transport;
+    /** Prepared for the fields of an output only: no step follows (it is
+     *  rejected), and the terms keep what add_output() shows. */
+    bool for_output = false;
 
     /** The source Gamma - s_film [1/h], zero until a term adds to it. */
     std::vector<double> &
@@ -103,10 +106,30 @@ namespace livebridge
     {
     }
     /** Add this term's fields to the solution files of an output (the
-     *  vectors must stay valid until the patches are built). */
+     *  vectors must stay valid until the patches are built). @p step is a
+     *  step from the output's state, prepared by every term with
+     *  StepContext::for_output set, so a field of the step (a source, a
+     *  velocity) is the one the next step would use on the current mesh. */
     virtual void
-    add_output(dealii::DataOut<dim> &)
+    add_output(dealii::DataOut<dim> &, const StepContext<dim> &)
     {
+    }
+    /** One file of a term's own output series (a field that does not live
+     *  on the bulk mesh): the series (e.g. "film_bottom" for
+     *  film_bottom.pvd) and the file name in the output directory. */
+    struct SeriesFile
+    {
+      std::string series, file;
+    };
+    /** Write this term's own output files of output number @p counter at
+     *  time @p t into @p directory (rank 0 writes, every rank returns the
+     *  same list). */
+    virtual std::vector<SeriesFile>
+    write_series(const std::string & /*directory*/,
+                 unsigned int /*counter*/,
+                 double /*t*/) const
+    {
+      return {};
     }
     /** Write the state a resumed run needs (between steps) into a
      *  checkpoint; a term whose fields follow from phi^n keeps nothing. */

@@ -1,6 +1,10 @@
 #pragma once
 
 #include <functional>
+#include <memory>
+
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/lac/la_parallel_vector.h>
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -152,11 +156,22 @@ namespace livebridge
     {
       needs_setup = true;
     }
+    /** The pressure p [kPa] as `darcy_pressure_kPa` and the velocity u
+     *  [µm/h] of the step prepared for the output as the vector
+     *  `darcy_velocity_um_per_h` (its cell-wise L2 projection onto
+     *  discontinuous Q_k, k the phase field's degree). */
+    void
+    add_output(dealii::DataOut<dim>   &data_out,
+               const StepContext<dim> &step) override;
 
   private:
     phase_field::CahnHilliard<dim> &ch;
     DarcySolver<dim>                darcy;
     const bool                      korteweg;
     bool                            needs_setup = true;
+    /** The velocity of an output on discontinuous Q_k^dim. */
+    std::unique_ptr<dealii::FESystem<dim>>             velocity_fe;
+    dealii::DoFHandler<dim>                            velocity_dofs;
+    dealii::LinearAlgebra::distributed::Vector<double> velocity_field;
   };
 } // namespace livebridge

@@ -145,6 +145,18 @@ namespace livebridge
     /** Film volume h int_{r > r_root} rho 2 pi r dr [µm^3]. */
     double
     volume() const;
+    /** The radial mesh r_i [µm] (uniform, from the axis). */
+    const std::vector<double> &
+    nodes() const
+    {
+      return r;
+    }
+    /** rho at the nodes (1 under the foot). */
+    const std::vector<double> &
+    densities() const
+    {
+      return rho;
+    }
     /** |V_film - V_film(0) - inflow - grown| / max(V_film, 1) */
     double
     balance_error() const

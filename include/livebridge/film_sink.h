@@ -42,6 +42,19 @@ namespace livebridge
     reject() override;
     void
     add_books(CouplingBooks &books) const override;
+    /** The film sink s_film [1/h] of the step prepared for the output, per
+     *  cell (mean over its quadrature points), as `film_sink_per_h`. */
+    void
+    add_output(dealii::DataOut<dim>   &data_out,
+               const StepContext<dim> &step) override;
+    /** The film on each plate that has one as its own series,
+     *  film_bottom_NNNNN.vtu and film_top_NNNNN.vtu (film_density rho and
+     *  film_thickness_um h rho; a line in r at the plate for the radial
+     *  film, the plate's grid for the planar one). */
+    std::vector<typename CouplingTerm<dim>::SeriesFile>
+    write_series(const std::string &directory,
+                 unsigned int       counter,
+                 double             t) const override;
     void
     save(CheckpointOut &ar) const override;
     void
@@ -58,6 +71,9 @@ namespace livebridge
     film_front(unsigned int plate) const;
 
   private:
+    /** prepare() itself: advance the films and add their sinks. */
+    void
+    add_film_step(StepContext<dim> &step);
     /**
      * Sink density of one plate's film at the quadrature points: the band
      * inside the foot's edge, given by the contact radius (radial film) or
@@ -154,5 +170,9 @@ namespace livebridge
     std::array<std::optional<FilmTrack>, 2> films, saved_films;
     /** Scene time of the accepted state, and the end of the prepared step. */
     double accepted_time = 0, step_end = 0;
+    /** s_film at the quadrature points of the step prepared for an output,
+     *  and its cell means. */
+    std::vector<double>   output_sink;
+    dealii::Vector<float> cell_sink;
   };
 } // namespace livebridge

@@ -81,9 +81,17 @@ namespace livebridge
     double
     gap() const;
 
-    /** Every term's fields into the solution files of an output. */
+    /** Every term's fields into the solution files of an output at time
+     *  @p t: the terms prepare a step of @p dt from the current state for
+     *  the output, add their fields and reject it. */
     void
-    add_output(dealii::DataOut<dim> &data_out);
+    add_output(dealii::DataOut<dim> &data_out, double t, double dt);
+    /** Every term's own output files of output number @p counter (e.g.
+     *  the film on each plate). */
+    std::vector<typename CouplingTerm<dim>::SeriesFile>
+    write_series(const std::string &directory,
+                 unsigned int       counter,
+                 double             t) const;
 
     /** Every term's state, between steps (checkpoints). */
     void
@@ -100,7 +108,10 @@ namespace livebridge
     const double                                    initial_gap;
     std::vector<std::unique_ptr<CouplingTerm<dim>>> terms;
     /** The plate motion among the terms (nullptr: fixed plates). */
-    const PlateMotion<dim>            *plates = nullptr;
+    const PlateMotion<dim> *plates = nullptr;
+    /** The step prepared for the last output (its fields stay valid until
+     *  the next output). */
+    StepContext<dim>                   output_step;
     boost::signals2::scoped_connection mesh_connection;
   };
 } // namespace livebridge

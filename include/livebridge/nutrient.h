@@ -133,7 +133,8 @@ namespace livebridge
      *  and the growth rate Gamma [1/h] per cell (mean over its quadrature
      *  points) as `growth_rate_per_h`. */
     void
-    add_output(dealii::DataOut<dim> &data_out) override;
+    add_output(dealii::DataOut<dim>   &data_out,
+               const StepContext<dim> &step) override;
     void
     save(CheckpointOut &ar) const override;
     void
@@ -149,7 +150,9 @@ namespace livebridge
     NutrientSolver<dim>             nutrient;
     /** Gamma per cell for the output being written. */
     dealii::Vector<float> cell_growth;
-    bool                  needs_setup = true;
+    /** Gamma at the quadrature points of the step prepared for an output. */
+    std::vector<double> output_growth;
+    bool                needs_setup = true;
     /** Volume grown in accepted steps, and in the prepared one [µm^3]. */
     double grown = 0, pending = 0;
   };

@@ -70,9 +70,13 @@ namespace livebridge
         series.append(r);
       else
         rows_elsewhere.push_back(r);
-      const auto more = [this](DataOut<dim> &data_out) {
-        bridge.add_output(data_out);
+      // the fields of a step from here (the first output has no last step)
+      const double field_dt = dt > 0 ? dt : parameters.phase_field.initial_dt;
+      const auto   more     = [&](DataOut<dim> &data_out) {
+        bridge.add_output(data_out, t, field_dt);
       };
+      for (const auto &f : bridge.write_series(directory, counter, t))
+        series_pvd[f.series].emplace_back(t, f.file);
       if (parameters.output.format == "hdf5")
         {
           ch.write_hdf5_output(directory, counter++, t, xdmf, more);
@@ -83,6 +87,8 @@ namespace livebridge
         {
           if (!pvd.empty())
             write_pvd(directory + "/solution.pvd", pvd);
+          for (const auto &[name, entries] : series_pvd)
+            write_pvd(directory + "/" + name + ".pvd", entries);
           log << "t = " << std::setw(10) << t << " h  dt = " << std::setw(10)
               << dt << "  R1 = " << (m.R1 ? *m.R1 : -1)
               << "  r_c = " << (m.r_contact_top ? *m.r_contact_top : -1)
@@ -105,8 +111,8 @@ namespace livebridge
     RunRecorder<dim>::save(CheckpointOut &ar) const
     {
       const std::vector<ObservableRecord> rows = records();
-      ar << rows << pvd << xdmf << counter << V0 << max_balance_error
-         << volume_defect << wall_time();
+      ar << rows << pvd << series_pvd << xdmf << counter << V0
+         << max_balance_error << volume_defect << wall_time();
     }
 
     template <int dim>
@@ -114,8 +120,8 @@ namespace livebridge
     RunRecorder<dim>::load(CheckpointIn &ar)
     {
       std::vector<ObservableRecord> rows;
-      ar >> rows >> pvd >> xdmf >> counter >> V0 >> max_balance_error >>
-        volume_defect >> wall_before;
+      ar >> rows >> pvd >> series_pvd >> xdmf >> counter >> V0 >>
+        max_balance_error >> volume_defect >> wall_before;
       if (!root)
         {
           rows_elsewhere = std::move(rows);
@@ -124,16 +130,21 @@ namespace livebridge
       series.restore(rows);
       if (!pvd.empty())
         write_pvd(directory + "/solution.pvd", pvd);
+      for (const auto &[name, entries] : series_pvd)
+        write_pvd(directory + "/" + name + ".pvd", entries);
       // solution.xdmf lists later outputs until the next output rewrites it
       // the solution files of outputs after the checkpoint
       namespace fs = std::filesystem;
       std::error_code error;
       for (const auto &entry : fs::directory_iterator(directory, error))
         {
-          const std::string name = entry.path().filename().string();
-          unsigned int      n    = 0;
-          if (name.rfind("solution_", 0) == 0 &&
-              std::sscanf(name.c_str(), "solution_%u.", &n) == 1 &&
+          const std::string name   = entry.path().filename().string();
+          unsigned int      n      = 0;
+          const auto        number = name.rfind('_');
+          const bool        ours   = number != std::string::npos &&
+                            (name.compare(0, number, "solution") == 0 ||
+                             series_pvd.count(name.substr(0, number)));
+          if (ours && std::sscanf(name.c_str() + number, "_%u.", &n) == 1 &&
               n >= counter)
             fs::remove(entry.path(), error);
         }

@@ -6,6 +6,11 @@ livebridge: build/livebridge   # relative to the repository
 R0_um: [50, 75, 100, 125, 150, 175, 200]
 C: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6]
 levels: [ode, quasistatic]     # add phasefield for the PDE level (hours)
+# a level's own grid instead of R0_um x C (either key may be left out)
+grid:
+  phasefield:
+    R0_um: [50, 75, 100, 125, 150, 175, 200]
+    C: [0.2, 0.3, 0.4]
 end_time_h: 96                 # the paper's window
 contact_angle_deg: 90          # the cylinder model's angle, so ode is comparable
 ranks: 1                       # MPI ranks per run (phasefield)

@@ -8,6 +8,7 @@
 #include <livebridge/phase_field/time_stepper.h>
 #include <livebridge/scene_parameters.h>
 
+#include <map>
 #include <ostream>
 #include <string>
 #include <utility>
@@ -86,12 +87,15 @@ namespace livebridge
       TimeSeriesWriter                            series;
       std::vector<ObservableRecord>               rows_elsewhere;
       std::vector<std::pair<double, std::string>> pvd;
-      std::vector<dealii::XDMFEntry>              xdmf;
-      unsigned int                                counter = 0;
-      double                                      V0;
-      double                                      max_balance_error = 0;
-      double                                      volume_defect     = 0;
-      double                                      wall_before       = 0;
+      /** The terms' own series (e.g. film_bottom): name -> its pvd. */
+      std::map<std::string, std::vector<std::pair<double, std::string>>>
+                                     series_pvd;
+      std::vector<dealii::XDMFEntry> xdmf;
+      unsigned int                   counter = 0;
+      double                         V0;
+      double                         max_balance_error = 0;
+      double                         volume_defect     = 0;
+      double                         wall_before       = 0;
     };
 
     /**
