@@ -5,7 +5,8 @@
 # sizes the XDMF file states, phi lies in the wells' range, the nutrient in
 # [0, 1] and the growth rate in [0, 1/t_d], the bridge
 # (phi > 1/2) reaches out to the R1 of timeseries.csv, and both rank counts
-# hold the same mesh (cell count) and the same tissue volume.
+# hold the same mesh (cell count) and the same tissue volume. On 6 ranks of
+# a 16-cell mesh, where some own no cells, every output is written.
 # Usage: hdf5_output_test.sh MPIEXEC LIVEBRIDGE SOURCE_DIR WORK_DIR
 set -u
 mpiexec=$1
@@ -63,4 +64,31 @@ def check(d):
 c1, c2 = check("np1"), check("np2")
 assert c1 == c2, (c1, c2)
 print("hdf5 output: 4 outputs on 1 and 2 ranks, cells", c1)
+PY
+[ $? = 0 ] || exit 1
+# Ranks that own no cells: a mesh of 16 cells on 6 ranks. Every output is
+# written, its cells are the timeseries' n_cells, and some rank owns none.
+timeout 200 "$mpiexec" -np 6 "$exe" --quiet --output np6 \
+  --set "Time/End time=0.002" --set "Output/Interval=0.001" \
+  --set "Output/Format=hdf5" --set "Output/Checkpoint interval=0" \
+  --set "Phase field/Interface width=20" --set "Mesh/Min level=0" \
+  --set "Mesh/Max level=1" --set "Geometry/Domain radius=250" \
+  "$src/prm/bridge.prm" >np6.log 2>&1 ||
+  { echo "FAIL: the run on 6 ranks failed"; tail np6.log; exit 1; }
+/usr/bin/python3 - <<'PY'
+import csv, re
+import h5py, numpy as np
+xdmf = open("np6/solution.xdmf").read()
+files = re.findall(r"(solution_\d{4}\.h5):/nodes", xdmf)
+rows = list(csv.DictReader(open("np6/timeseries.csv")))
+assert len(files) == len(rows) == 3, (files, len(rows))
+empty = 0
+for f, row in zip(files, rows):
+    with h5py.File("np6/" + f, "r") as h:
+        conn, rank = h["cells"][:], h["rank"][:].ravel()
+        assert conn.shape[0] == int(row["n_cells"]), (f, conn.shape, row)
+        owned = np.bincount(rank.astype(int), minlength=6)
+        empty = max(empty, int(np.sum(owned == 0)))
+assert empty > 0, "every rank owns cells: the case is not tested"
+print("hdf5 output: 3 outputs on 6 ranks, %d of them own no cells" % empty)
 PY

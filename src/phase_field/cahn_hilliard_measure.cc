@@ -2,6 +2,7 @@
  * Cahn-Hilliard core, part 3: integrals (volume, energy, errors), shape
  * measures of the phi = 1/2 surface and graphical output.
  */
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/utilities.h>
 #include <deal.II/fe/fe_values.h>
@@ -585,15 +586,39 @@ namespace livebridge
       data_out.write_filtered_data(filter);
       const std::string name =
         "solution_" + Utilities::int_to_string(counter, 4) + ".h5";
-      data_out.write_hdf5_parallel(filter,
-                                   directory + "/" + name,
-                                   mpi_communicator);
+      // deal.II 9.4's HDF5 and XDMF writers fail on a rank without patches
+      // (a rank that owns no cells): write on the ranks that have some, in
+      // their own communicator, and hand the XDMF entry to every rank
+      const bool         has_patches = !data_out.get_patches().empty();
+      const unsigned int me =
+        Utilities::MPI::this_mpi_process(mpi_communicator);
+      MPI_Comm  writers;
+      const int error = MPI_Comm_split(mpi_communicator,
+                                       has_patches ? 0 : MPI_UNDEFINED,
+                                       me,
+                                       &writers);
+      AssertThrowMPI(error);
+      // the lowest rank with patches is rank 0 of the writers
+      const unsigned int first_writer =
+        Utilities::MPI::min(has_patches ? me : numbers::invalid_unsigned_int,
+                            mpi_communicator);
+      XDMFEntry entry;
+      if (has_patches)
+        {
+          data_out.write_hdf5_parallel(filter, directory + "/" + name, writers);
+          entry = data_out.create_xdmf_entry(filter, name, time, writers);
+        }
       entries.push_back(
-        data_out.create_xdmf_entry(filter, name, time, mpi_communicator));
-      // (deal.II writes the XDMF file from a DataOut that holds patches)
-      data_out.write_xdmf_file(entries,
-                               directory + "/solution.xdmf",
-                               mpi_communicator);
+        Utilities::MPI::broadcast(mpi_communicator, entry, first_writer));
+      if (has_patches)
+        {
+          // (deal.II writes the XDMF file from a DataOut that holds
+          // patches: rank 0 of the writers writes it)
+          data_out.write_xdmf_file(entries,
+                                   directory + "/solution.xdmf",
+                                   writers);
+          Utilities::MPI::free_communicator(writers);
+        }
     }
 
     template class CahnHilliard<2>;
