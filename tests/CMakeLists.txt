@@ -113,6 +113,15 @@ add_test(NAME workflow_stability
 set_tests_properties(workflow_stability PROPERTIES
   LABELS "cli;fast" PROCESSORS 2 TIMEOUT 300)
 
+# The calibration workflow (Snakemake) on two parameter sets.
+add_test(NAME workflow_calibration
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow_calibration_test.sh
+          $<TARGET_FILE:livebridge> ${CMAKE_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/output/workflow_calibration
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(workflow_calibration PROPERTIES
+  LABELS "cli;fast" PROCESSORS 2 TIMEOUT 400)
+
 # Sources formatted as .clang-format says.
 find_program(CLANG_FORMAT_EXECUTABLE clang-format)
 if(CLANG_FORMAT_EXECUTABLE)

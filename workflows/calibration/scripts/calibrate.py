@@ -33,7 +33,7 @@ sys.path.insert(0, os.path.join(ROOT, "postprocess"))
 import livebridge_io as lio  # noqa: E402
 
 KEYS = ("doubling_time_h", "early_phase_h", "film_thickness_um",
-        "proliferation_depth_um")
+        "proliferation_depth_um", "contact_angle_deg")
 RUPTURE_BY_H = 48.0
 SURVIVE_BEYOND_H = 96.0
 STEADY_TOLERANCE = 0.05
@@ -48,7 +48,7 @@ def read_config(path):
 def parameter_sets(config):
     grid = config["sets"]
     for values in itertools.product(*(grid[k] for k in KEYS)):
-        name = "td%g_early%g_h%g_lambda%g" % values
+        name = "td%g_early%g_h%g_lambda%g_theta%g" % values
         yield name, dict(zip(KEYS, values))
 
 
@@ -139,7 +139,7 @@ def screen(config, args):
     rows = []
     for name, values in parameter_sets(config):
         bio = biology_of(values)
-        points = {"R1_star_resolved": False}
+        points = {}
         for p in config["rupture_points"] + config["survival_points"]:
             R0, C = p
             b = gap(R0, C)
@@ -164,16 +164,17 @@ def screen(config, args):
 
 
 def run_point(config, args, values, R0, C, directory, level="quasistatic",
-              extra=(), np_=1):
+              extra=(), np_=1, end_time=None):
     bio = biology_of(values)
     sets = dict(bio.sets())
     sets.update({"Model/Level": level,
                  "Geometry/Aggregate radius": "%g" % R0,
                  "Geometry/Compression ratio": "%g" % C,
                  "Geometry/Plate gap": "0",
-                 "Mechanics/Contact angle": "%g" % config["contact_angle_deg"],
-                 "Time/End time": "%g" % config["end_time_h"]})
+                 "Mechanics/Contact angle": "%g" % values["contact_angle_deg"],
+                 "Time/End time": "%g" % (end_time or config["end_time_h"])})
     sets = ["%s=%s" % kv for kv in sets.items()] + list(extra)
+    os.makedirs(os.path.dirname(os.path.abspath(directory)), exist_ok=True)
     lio.run_livebridge(os.path.join(args.root, config["prm"]), directory,
                        sets=sets, np=np_,
                        exe=os.path.join(args.root, config["livebridge"]),
@@ -268,7 +269,8 @@ def confirm(config, args):
         runs = list(pool.map(lambda p: run_point(
             config, args, values, p[0], p[1],
             os.path.join(base, "R0_%g_C_%g" % p), level="phasefield",
-            extra=config.get("confirm_sets", [])), todo))
+            extra=config.get("confirm_sets", []),
+            end_time=config.get("confirm_end_time_h")), todo))
     result = {"set": best["set"], **values, "points": {}}
     for p, (run, point) in zip(todo, runs):
         point["wall_s"] = run.summary.get("wall_s")
