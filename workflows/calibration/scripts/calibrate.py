@@ -96,7 +96,7 @@ def observe(points, config):
         out["O3_met"] = None
     large = points.get("large")
     if large is None:
-        out.update(O4_R2_sign_change_h=None, O4_met=None,
+        out.update(O4_R2_sign_change_h=None, O4_met=None, O5_R1_drop_um=None,
                    O5_R1_change=None, O5_V_change=None, O5_met=None)
     else:
         t = np.asarray(large["t_h"])
@@ -111,6 +111,14 @@ def observe(points, config):
         else:
             out["O4_R2_sign_change_h"] = None
             out["O4_met"] = None
+        # the dynamic phase thins the bridge: R1 at 50 h below R1 at 1 h
+        # (after a phase-field run's first relaxation)
+        R1 = np.asarray(large["R1_um"], float)
+        if t[-1] >= lio.QUASI_STATIC_AFTER_H:
+            out["O5_R1_drop_um"] = float(np.interp(1.0, t, R1) - np.interp(
+                lio.QUASI_STATIC_AFTER_H, t, R1))
+        else:
+            out["O5_R1_drop_um"] = None
         changes = []
         for column in ("R1_um", "V_um3"):
             y = np.asarray(large[column], float)
@@ -121,7 +129,8 @@ def observe(points, config):
             y50 = np.interp(lio.QUASI_STATIC_AFTER_H, t, y)
             changes.append(abs(y[-1] - y50) / abs(y50))
         out["O5_R1_change"], out["O5_V_change"] = changes
-        out["O5_met"] = max(changes) <= STEADY_TOLERANCE
+        out["O5_met"] = max(changes) <= STEADY_TOLERANCE and \
+            (out["O5_R1_drop_um"] or 0) > 0
     verdicts = [out[k] for k in ("O1_met", "O2_met", "O3_met", "O4_met",
                                  "O5_met")]
     out["met"] = sum(1 for v in verdicts if v)
@@ -136,6 +145,12 @@ def observe(points, config):
 def screen(config, args):
     """Every set at the ode level: the cylinder model with rupture at
     R1 = b/pi (the Plateau-Rayleigh limit of a cylinder of length b)."""
+    rows = screen_rows(config)
+    write_rows(args.output, rows)
+    print("screen: %d sets at the ode level -> %s" % (len(rows), args.output))
+
+
+def screen_rows(config):
     rows = []
     for name, values in parameter_sets(config):
         bio = biology_of(values)
@@ -159,8 +174,7 @@ def screen(config, args):
                            "R2_um": None}
         rows.append(dict(set=name, level="ode", **values,
                          **observe(points, config)))
-    write_rows(args.output, rows)
-    print("screen: %d sets at the ode level -> %s" % (len(rows), args.output))
+    return rows
 
 
 def run_point(config, args, values, R0, C, directory, level="quasistatic",
@@ -229,11 +243,16 @@ def score(row):
 
 
 def report(config, args):
-    rows = read_rows(args.screen)
+    # the observations are scored again from the runs (the rules of
+    # observe() may be newer than a step's file)
+    rows = screen_rows(config)
     for path in args.quasistatic:
         with open(path) as f:
             r = json.load(f)
-        r.pop("points", None)
+        points = r.pop("points")
+        large = os.path.join(os.path.dirname(path), r["set"], "large")
+        points["large"] = large_trace(lio.Run(large))
+        r.update(observe(points, config))
         rows.append(r)
     for level in ("ode", "quasistatic"):
         ranked = sorted((r for r in rows if r["level"] == level), key=score)
@@ -248,12 +267,13 @@ def report(config, args):
         for r in ranked[:5]:
             print("  %-32s met %d/%d  latest small rupture %s h, earliest "
                   "large rupture %s h, R1* %s um, R2 flips %s h, "
-                  "R1/V change after 50 h %s/%s" % (
+                  "R1 drop 1-50 h %s um, R1/V change after 50 h %s/%s" % (
                       r["set"], r["met"], r["resolved"],
                       fmt(r["O1_latest_rupture_h"]),
                       fmt(r["O2_earliest_rupture_h"]),
                       fmt(r["O3_R1_star_um"]), fmt(r["O4_R2_sign_change_h"]),
-                      fmt(r["O5_R1_change"]), fmt(r["O5_V_change"])))
+                      fmt(r["O5_R1_drop_um"]), fmt(r["O5_R1_change"]),
+                      fmt(r["O5_V_change"])))
 
 
 def confirm(config, args):
@@ -331,34 +351,60 @@ def read_rows(path):
 
 
 def plot(rows, path):
+    """O1 against O2 per level, and at the quasistatic level the R1* (O3)
+    against the earliest rupture of the large bridges (O2)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
-    for ax, level in zip(axes, ("ode", "quasistatic")):
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
+
+    def draw(ax, sel, x, y):
+        for h, marker in ((14, "o"), (7, "s")):
+            part = [r for r in sel if r["film_thickness_um"] == h]
+            if not part:
+                continue
+            sc = ax.scatter([x(r) for r in part], [y(r) for r in part],
+                            c=[r["doubling_time_h"] for r in part],
+                            cmap="viridis", vmin=16, vmax=30, marker=marker,
+                            s=36, edgecolors="k", linewidths=0.3,
+                            label="h = %g um" % h)
+        return sc
+
+    def capped(v):
+        return min(float(v), 150.0)
+
+    for ax, level in zip(axes[:2], ("ode", "quasistatic")):
         sel = [r for r in rows if r["level"] == level]
         if not sel:
             continue
-        x = [min(r["O1_latest_rupture_h"], 150) for r in sel]
-        y = [min(r["O2_earliest_rupture_h"], 150) for r in sel]
-        c = [r["doubling_time_h"] for r in sel]
-        m = ["o" if r["film_thickness_um"] == 14 else "s" for r in sel]
-        for xi, yi, ci, mi in zip(x, y, c, m):
-            ax.scatter(xi, yi, c=[ci], cmap="viridis", vmin=16, vmax=30,
-                       marker=mi, s=40, edgecolors="k", linewidths=0.3)
-        ax.axvline(RUPTURE_BY_H, color="r", lw=0.8)
-        ax.axhline(SURVIVE_BEYOND_H, color="r", lw=0.8)
-        ax.fill_between([0, RUPTURE_BY_H], SURVIVE_BEYOND_H, 150,
-                        color="g", alpha=0.1, label="O1 and O2 met")
+        sc = draw(ax, sel, lambda r: capped(r["O1_latest_rupture_h"]),
+                  lambda r: capped(r["O2_earliest_rupture_h"]))
+        ax.fill_between([0, RUPTURE_BY_H], SURVIVE_BEYOND_H, 152,
+                        color="g", alpha=0.12, label="O1 and O2 met")
         ax.set_xlim(0, 152)
         ax.set_ylim(0, 152)
-        ax.set_xlabel("latest rupture of R0 <= 100 um [h] (150: none)")
-        ax.set_ylabel("earliest rupture of R0 >= 160 um [h] (150: none)")
-        ax.set_title("%s level (colour t_d 16-30 h; o h = 14, "
-                     "square h = 7 um)" % level, fontsize=9)
-        ax.legend(loc="lower right", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
+        ax.set_xlabel("latest rupture, R0 <= 100 um [h] (150: none)")
+        ax.set_ylabel("earliest rupture, R0 >= 160 um [h] (150: none)")
+        ax.set_title("%s level: O1 against O2" % level, fontsize=9)
+        ax.legend(loc="lower right", fontsize=7)
+    sel = [r for r in rows if r["level"] == "quasistatic" and
+           r.get("O3_R1_star_um") is not None]
+    ax = axes[2]
+    if sel:
+        sc = draw(ax, sel, lambda r: float(r["O3_R1_star_um"]),
+                  lambda r: capped(r["O2_earliest_rupture_h"]))
+        ax.axvspan(lio.R1_STAR_UM - lio.R1_STAR_SPREAD_UM,
+                   lio.R1_STAR_UM + lio.R1_STAR_SPREAD_UM, color="g",
+                   alpha=0.12, label="paper: R1* = 55 +- 11 um")
+        ax.axhline(SURVIVE_BEYOND_H, color="r", lw=0.8)
+        ax.set_xlabel("mean R1* of the ruptured bridges [um]")
+        ax.set_ylabel("earliest rupture, R0 >= 160 um [h] (150: none)")
+        ax.set_title("quasistatic level: O3 against O2", fontsize=9)
+        ax.set_ylim(0, 152)
+        ax.legend(loc="lower left", fontsize=7)
+        fig.colorbar(sc, ax=axes, label="doubling time t_d [h]",
+                     shrink=0.8, pad=0.01)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
 
 
