@@ -95,9 +95,9 @@ def plot(args):
     ax.set_ylabel("compression ratio C")
     ax.set_title("Living bridges: rupture within %g h (θ = %g°)" %
                  (args.end_time, args.contact_angle))
-    ax.legend(fontsize=7, loc="upper right")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()
-    fig.savefig(args.output, dpi=150)
+    fig.savefig(args.output, dpi=150, bbox_inches="tight")
     print("wrote %s" % args.output)
 
 
