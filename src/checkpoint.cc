@@ -10,6 +10,7 @@
 #include <livebridge/scene_parameters.h>
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -265,4 +266,54 @@ namespace livebridge
                            "Output/Checkpoint interval");
       }
   }
+  DirectoryLock::DirectoryLock(const std::string &directory, MPI_Comm comm)
+      : path(directory)
+  {
+    namespace fs = std::filesystem;
+    std::string problem;
+    if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+      {
+        // the lock is on the directory itself: nothing is written into it
+        std::error_code error;
+        if (!fs::exists(directory, error))
+          created = fs::create_directories(directory, error);
+        fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+        if (fd < 0)
+          problem =
+            directory + ": cannot open it (" + std::strerror(errno) + ")";
+        else if (::flock(fd, LOCK_EX | LOCK_NB) != 0)
+          {
+            problem = directory +
+                      ": another livebridge run is using it (a resume or a "
+                      "run into it); wait for that run to end or stop it";
+            ::close(fd);
+            fd = -1;
+          }
+      }
+    problem = dealii::Utilities::MPI::broadcast(comm, problem, 0);
+    if (!problem.empty())
+      {
+        release();
+        throw InputError(problem);
+      }
+  }
+
+  void
+  DirectoryLock::release()
+  {
+    if (fd >= 0)
+      ::close(fd); // releases the flock
+    fd = -1;
+    // a directory made for a run that wrote nothing (bad input) goes again
+    std::error_code error;
+    if (created && std::filesystem::is_empty(path, error))
+      std::filesystem::remove(path, error);
+    created = false;
+  }
+
+  DirectoryLock::~DirectoryLock()
+  {
+    release();
+  }
+
 } // namespace livebridge

@@ -24,6 +24,7 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -303,17 +304,22 @@ main(int argc, char **argv)
         }
       livebridge::SceneParameters parameters;
       std::string                 dir;
+      // one run at a time in an existing directory (a resume, an
+      // overwrite), taken before anything there is read or removed
+      std::optional<livebridge::DirectoryLock> lock;
       if (cl.resume.empty())
         {
           parameters.read(cl.prm_file, cl.sets);
           dir = cl.output.empty() ? default_output_directory(parameters)
                                   : cl.output;
           livebridge::check_level(parameters);
+          lock.emplace(dir, MPI_COMM_WORLD);
           prepare_output_directory(dir, cl.overwrite, root);
         }
       else
         {
           dir = cl.resume;
+          lock.emplace(dir, MPI_COMM_WORLD);
           check_resume(cl, parameters, root);
         }
       livebridge::set_progress_line(!cl.quiet);

@@ -262,6 +262,26 @@ namespace livebridge
   }
 
   void
+  write_xdmf(const std::string                    &path,
+             const std::vector<dealii::XDMFEntry> &entries,
+             const unsigned int                    dim)
+  {
+    const dealii::ReferenceCell cell = dim == 2
+                                         ? dealii::ReferenceCells::Quadrilateral
+                                         : dealii::ReferenceCells::Hexahedron;
+    std::ostringstream          out;
+    out << "<?xml version=\"1.0\" ?>\n"
+        << "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+        << "<Xdmf Version=\"2.0\">\n  <Domain>\n"
+        << "    <Grid Name=\"CellTime\" GridType=\"Collection\" "
+           "CollectionType=\"Temporal\">\n";
+    for (const auto &entry : entries)
+      out << entry.get_xdmf_content(3, cell);
+    out << "    </Grid>\n  </Domain>\n</Xdmf>\n";
+    write_file_atomically(path, out.str());
+  }
+
+  void
   write_pvd(const std::string                                 &path,
             const std::vector<std::pair<double, std::string>> &entries)
   {

@@ -103,4 +103,33 @@ namespace livebridge
   /** The parameters a resumed run may change. */
   const std::vector<std::string> &
   resumable_changes();
+  /**
+   * Keeps one run at a time in an output directory: rank 0 holds an
+   * advisory lock (flock) on the directory itself from before the run reads
+   * or removes anything there until the lock is destroyed or the process
+   * ends, however it ends. A directory that another running livebridge
+   * holds (a run into it, a resume of it) is refused (InputError). Nothing
+   * is written into the directory; one that did not exist is made for the
+   * lock and removed again if the run leaves it empty (bad input).
+   * Collective over @p comm.
+   */
+  class DirectoryLock
+  {
+  public:
+    DirectoryLock(const std::string &directory, MPI_Comm comm);
+    ~DirectoryLock();
+    DirectoryLock(const DirectoryLock &) = delete;
+    DirectoryLock &
+    operator=(const DirectoryLock &) = delete;
+
+  private:
+    /** Unlock; remove the directory if this lock made it and it is
+     *  still empty. */
+    void
+    release();
+
+    std::string path;
+    int         fd      = -1;
+    bool        created = false;
+  };
 } // namespace livebridge

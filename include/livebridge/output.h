@@ -1,5 +1,7 @@
 #pragma once
 
+#include <deal.II/base/data_out_base.h>
+
 #include <deal.II/base/parameter_handler.h>
 
 #include <optional>
@@ -123,6 +125,14 @@ namespace livebridge
   /** Format a double with full precision for CSV/JSON. */
   std::string
   format_number(double value);
+
+  /** Write the XDMF file of a series of HDF5 outputs (ParaView, VisIt)
+   *  listing @p entries, for quadrilateral (@p dim = 2) or hexahedral
+   *  (3) cells; written whole or not at all. */
+  void
+  write_xdmf(const std::string                    &path,
+             const std::vector<dealii::XDMFEntry> &entries,
+             unsigned int                          dim);
 
   /** Write a ParaView .pvd collection of (time, file name) pairs. */
   void

@@ -11,6 +11,7 @@
 #include <deal.II/numerics/vector_tools.h>
 
 #include <livebridge/observables.h>
+#include <livebridge/output.h>
 #include <livebridge/phase_field/cahn_hilliard.h>
 
 #include <cmath>
@@ -608,17 +609,12 @@ namespace livebridge
           data_out.write_hdf5_parallel(filter, directory + "/" + name, writers);
           entry = data_out.create_xdmf_entry(filter, name, time, writers);
         }
+      if (has_patches)
+        Utilities::MPI::free_communicator(writers);
       entries.push_back(
         Utilities::MPI::broadcast(mpi_communicator, entry, first_writer));
-      if (has_patches)
-        {
-          // (deal.II writes the XDMF file from a DataOut that holds
-          // patches: rank 0 of the writers writes it)
-          data_out.write_xdmf_file(entries,
-                                   directory + "/solution.xdmf",
-                                   writers);
-          Utilities::MPI::free_communicator(writers);
-        }
+      if (me == 0)
+        write_xdmf(directory + "/solution.xdmf", entries, dim);
     }
 
     template class CahnHilliard<2>;

@@ -132,7 +132,8 @@ namespace livebridge
         write_pvd(directory + "/solution.pvd", pvd);
       for (const auto &[name, entries] : series_pvd)
         write_pvd(directory + "/" + name + ".pvd", entries);
-      // solution.xdmf lists later outputs until the next output rewrites it
+      if (!xdmf.empty())
+        write_xdmf(directory + "/solution.xdmf", xdmf, dim);
       // the solution files of outputs after the checkpoint
       namespace fs = std::filesystem;
       std::error_code error;
