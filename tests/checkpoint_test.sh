@@ -17,7 +17,9 @@
 #  4. a resume that changes the physics is refused (exit 2, one line,
 #     nothing written); one without a checkpoint too;
 #  5. a reduced level resumes by running again: the same rows;
-#  6. an exception on one rank only aborts the job (exit 1), no hang.
+#  6. an exception on one rank only aborts the job (exit 1), no hang;
+#  7. one run at a time: a resume, a run or an --overwrite into the directory
+#     of a running run exits 2 and leaves its files.
 # Usage: checkpoint_test.sh MPIEXEC LIVEBRIDGE SOURCE_DIR WORK_DIR
 set -u
 mpiexec=$1
@@ -204,6 +206,23 @@ rc=$?
 [ $rc = 1 ] || say_fail "an exception on rank 0 only: exit $rc (want 1; 124: hung)"
 grep -q "on rank 0 only" lone.log ||
   say_fail "an exception on rank 0 only: not reported as such"
+
+# 7. one run at a time: while a run writes into a directory, a resume of it,
+#    a run into it and an --overwrite of it exit 2 and leave it alone
+"$exe" "${base[@]}" --set "Time/End time=1" --output busy "$prm" \
+  >busy.log 2>&1 &
+busy=$!
+for i in $(seq 50); do [ -f busy/parameters.prm ] && break; sleep 0.2; done
+for attempt in "--resume busy" "--output busy $prm" "--output busy --overwrite $prm"; do
+  # shellcheck disable=SC2086
+  "$exe" --quiet $attempt >lock.out 2>lock.err
+  rc=$?
+  [ $rc = 2 ] && grep -q "another livebridge run is using it" lock.err ||
+    say_fail "a second run ($attempt) beside a running one: exit $rc, $(cat lock.err)"
+done
+kill $busy 2>/dev/null
+wait $busy 2>/dev/null
+[ -f busy/parameters.prm ] || say_fail "the busy run's files were removed"
 
 [ $fail = 0 ] && echo "checkpoint test passed"
 exit $fail
