@@ -205,7 +205,9 @@ class Scene:
         # the half-width the pictures show: the mesh's radial extent
         self.half_width = float(np.max(np.abs(pts[:, 0])))
         self.z_axis = 1 if self.dimension == 2 else 2
-        self.pixel = pixel or max(self.half_width / 300.0, 0.25)
+        # 3D samples the volume (pixels^3 points): a coarser default
+        self.pixel = pixel or max(
+            self.half_width / (300.0 if self.dimension == 2 else 80.0), 0.25)
         self.depth = depth or 2 * self.half_width
         self.films = [FilmSeries(run_dir, "film_bottom"),
                       FilmSeries(run_dir, "film_top")]
@@ -378,7 +380,7 @@ def draw_side(scene, index, attenuation, path):
     ax.imshow(image, cmap="gray", vmin=0, vmax=1, origin="lower",
               extent=ext, interpolation="nearest")
     scale_bar(ax, ext)
-    ax.set_title("side view, t = %.1f h" % t)
+    ax.set_title("side view, t = %.3g h" % t)
     ax.set_axis_off()
     fig.tight_layout()
     save_figure(fig, path)
@@ -396,7 +398,7 @@ def draw_bottom(scene, index, path):
     fig, ax = plt.subplots(figsize=(6.4, 6.8))
     ax.imshow(rgb, origin="lower", extent=ext, interpolation="nearest")
     scale_bar(ax, ext)
-    ax.set_title("bottom view, t = %.1f h (blue: bottom plate, red: top)" % t,
+    ax.set_title("bottom view, t = %.3g h (blue: bottom plate, red: top)" % t,
                  fontsize=9)
     ax.set_axis_off()
     fig.tight_layout()
@@ -475,7 +477,7 @@ def draw_movie(scene, attenuation, out_dir):
             scale_bar(ax, ext)
             ax.set_title(title, fontsize=9)
             ax.set_axis_off()
-        fig.suptitle("t = %.1f h" % t)
+        fig.suptitle("t = %.3g h" % t)
         fig.tight_layout()
         # even pixel counts for the H.264 encoder
         fig.savefig(os.path.join(frames, "frame_%05d.png" % index), dpi=100)
@@ -515,7 +517,7 @@ def main(argv=None):
                         "> 0 (default: the aggregate radius R0)")
     parser.add_argument("--pixel", type=float, default=None,
                         help="pixel size [µm], > 0 (default: the domain's "
-                        "half-width / 300)")
+                        "half-width / 300 in 2D, / 80 in 3D)")
     parser.add_argument("--depth", type=float, default=None,
                         help="planar 2D runs: depth of the slab [µm]")
     args = parser.parse_args(argv)

@@ -356,16 +356,7 @@ namespace livebridge
   void
   FilmSink<dim>::add_output(DataOut<dim> &data_out, const StepContext<dim> &)
   {
-    const unsigned int nq = ch.cell_quadrature().size();
-    cell_sink.reinit(ch.get_triangulation().n_active_cells());
-    for (const auto &cell : ch.get_dof_handler().active_cell_iterators())
-      if (cell->is_locally_owned())
-        {
-          double sum = 0;
-          for (unsigned int k = 0; k < nq; ++k)
-            sum += output_sink[cell->active_cell_index() * nq + k];
-          cell_sink(cell->active_cell_index()) = sum / nq;
-        }
+    cell_sink = cell_means(ch, output_sink);
     data_out.add_data_vector(cell_sink,
                              "film_sink_per_h",
                              DataOut<dim>::type_cell_data);

@@ -236,18 +236,7 @@ namespace livebridge
                                   const StepContext<dim> &)
   {
     // c and Gamma as prepare() solved them on phi^n for the output
-    const std::vector<double> &growth = output_growth;
-    const auto                &dofs   = ch.get_dof_handler();
-    const unsigned int         nq     = ch.cell_quadrature().size();
-    cell_growth.reinit(ch.get_triangulation().n_active_cells());
-    for (const auto &cell : dofs.active_cell_iterators())
-      if (cell->is_locally_owned())
-        {
-          double sum = 0;
-          for (unsigned int k = 0; k < nq; ++k)
-            sum += growth[cell->active_cell_index() * nq + k];
-          cell_growth(cell->active_cell_index()) = sum / nq;
-        }
+    cell_growth = cell_means(ch, output_growth);
     data_out.add_data_vector(nutrient.dof_handler(),
                              nutrient.solution(),
                              "nutrient_c");

@@ -104,6 +104,16 @@ add_test(NAME pictures
 set_tests_properties(pictures PROPERTIES
   LABELS "phasefield;fast" TIMEOUT 400)
 
+# The same for a few steps of a 3D bridge: the planar film series on both
+# plates and the pictures sampled through the volume.
+add_test(NAME pictures_3d
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pictures_3d_test.sh
+          $<TARGET_FILE:livebridge> ${CMAKE_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/output/pictures_3d
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(pictures_3d PROPERTIES
+  LABELS "phasefield;slow" TIMEOUT 700)
+
 # The stability workflow (Snakemake) on a small grid at the reduced levels.
 add_test(NAME workflow_stability
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow_test.sh

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <deal.II/lac/vector.h>
+
 #include <deal.II/numerics/data_out.h>
 
 #include <livebridge/checkpoint.h>
@@ -46,6 +48,30 @@ namespace livebridge
       return transport.velocity;
     }
   };
+
+  /**
+   * The mean over each locally owned cell of a field given at the points of
+   * CahnHilliard::cell_quadrature() (the layout of StepContext::source): the
+   * cell data by which a term shows a quadrature-point field in the output.
+   */
+  template <int dim>
+  dealii::Vector<float>
+  cell_means(const phase_field::CahnHilliard<dim> &ch,
+             const std::vector<double>            &at_points)
+  {
+    const unsigned int    nq = ch.cell_quadrature().size();
+    dealii::Vector<float> means(ch.get_triangulation().n_active_cells());
+    for (const auto &cell : ch.get_dof_handler().active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          const std::size_t first = cell->active_cell_index() * nq;
+          double            sum   = 0;
+          for (unsigned int k = 0; k < nq; ++k)
+            sum += at_points[first + k];
+          means(cell->active_cell_index()) = sum / nq;
+        }
+    return means;
+  }
 
   /** What the coupling terms book for the outputs and the tissue budget. */
   struct CouplingBooks

@@ -10,7 +10,7 @@ levels: [ode, quasistatic]     # add phasefield for the PDE level (hours)
 grid:
   phasefield:
     R0_um: [50, 75, 100, 125, 150, 175, 200]
-    C: [0.2, 0.3, 0.4]
+    C: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6]
 end_time_h: 96                 # the paper's window
 contact_angle_deg: 90          # the cylinder model's angle, so ode is comparable
 ranks: 1                       # MPI ranks per run (phasefield)
@@ -24,4 +24,5 @@ sets:
     - "Mesh/Cells per interface=4"
     - "Output/Interval=2"
     - "Output/Checkpoint interval=10"
+    - "Model/Stop at rupture=true"   # the diagram needs t_rupture, not the pieces
 out: results/stability           # where runs, tables and figures go
