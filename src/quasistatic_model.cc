@@ -191,20 +191,13 @@ namespace livebridge
     {
       if (t1 <= t0)
         return 0;
-      dealii::SUNDIALS::ARKode<VectorType> ode(
-        dealii::SUNDIALS::ARKode<VectorType>::AdditionalData(t0,
-                                                             t1,
-                                                             std::min(1e-2,
-                                                                      t1 - t0),
-                                                             period,
-                                                             1e-10,
-                                                             5,
-                                                             10,
-                                                             false,
-                                                             false,
-                                                             false,
-                                                             1e-7,
-                                                             1e-11));
+      // y is a few volumes of 1e4-1e8 um^3: a relative tolerance of 1e-9
+      // keeps the integration error far below what the outputs print
+      dealii::SUNDIALS::ARKode<VectorType>::AdditionalData settings(
+        t0, t1, std::min(1e-2, t1 - t0), period, 1e-10);
+      settings.absolute_tolerance = 1e-6;
+      settings.relative_tolerance = 1e-9;
+      dealii::SUNDIALS::ARKode<VectorType> ode(settings);
       ode.explicit_function =
         [&model, v_s](const double t, const VectorType &u, VectorType &f) {
           const auto [growth, loss] = model.growth_and_loss(t, u[0], v_s);
