@@ -29,6 +29,18 @@ namespace livebridge
     return near_prm.string();
   }
 
+  void
+  make_mesh_file_absolute(SceneParameters &parameters)
+  {
+    namespace fs           = std::filesystem;
+    const std::string file = resolved_mesh_file(parameters);
+    if (file.empty() || !fs::is_regular_file(file))
+      return;
+    parameters.prm.enter_subsection("Mesh");
+    parameters.prm.set("File", fs::absolute(file).lexically_normal().string());
+    parameters.prm.leave_subsection();
+  }
+
   namespace
   {
     /** Read the coarse mesh and return the extent of its last coordinate

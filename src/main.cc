@@ -202,6 +202,7 @@ namespace
     livebridge::SceneParameters saved;
     saved.read(saved_file, {});
     parameters.read(cl.prm_file.empty() ? saved_file : cl.prm_file, cl.sets);
+    livebridge::make_mesh_file_absolute(parameters);
     livebridge::check_resumable(parameters, saved, saved_file);
     livebridge::check_level(parameters);
     if (parameters.model.level != "phasefield")
@@ -313,6 +314,7 @@ main(int argc, char **argv)
           dir = cl.output.empty() ? default_output_directory(parameters)
                                   : cl.output;
           livebridge::check_level(parameters);
+          livebridge::make_mesh_file_absolute(parameters);
           lock.emplace(dir, MPI_COMM_WORLD);
           prepare_output_directory(dir, cl.overwrite, root);
         }

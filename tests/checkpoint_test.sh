@@ -19,7 +19,9 @@
 #  5. a reduced level resumes by running again: the same rows;
 #  6. an exception on one rank only aborts the job (exit 1), no hang;
 #  7. one run at a time: a resume, a run or an --overwrite into the directory
-#     of a running run exits 2 and leaves its files.
+#     of a running run exits 2 and leaves its files;
+#  8. a run on a relative Mesh/File resumes from another working directory
+#     (parameters.prm records the mesh's absolute path).
 # Usage: checkpoint_test.sh MPIEXEC LIVEBRIDGE SOURCE_DIR WORK_DIR
 set -u
 mpiexec=$1
@@ -223,6 +225,22 @@ done
 kill $busy 2>/dev/null
 wait $busy 2>/dev/null
 [ -f busy/parameters.prm ] || say_fail "the busy run's files were removed"
+
+# 8. a relative Mesh/File, resumed from another working directory: one quad
+#    [0, 250] x [-48, 48] um (small_bridge.prm's gap and domain), boundary ids
+#    1 bottom, 2 top, 3 outer wall, 4 axis
+mkdir -p meshrun
+printf '%s\n' '$MeshFormat' '2.2 0 8' '$EndMeshFormat' '$Nodes' 4 \
+  '1 0 -48 0' '2 250 -48 0' '3 250 48 0' '4 0 48 0' '$EndNodes' '$Elements' 5 \
+  '1 1 2 1 1 1 2' '2 1 2 3 3 2 3' '3 1 2 2 2 3 4' '4 1 2 4 4 4 1' \
+  '5 3 2 5 5 1 2 3 4' '$EndElements' >meshrun/slab.msh
+(cd meshrun && "$exe" "${base[@]}" --set "Mesh/File=slab.msh" \
+  --set "Time/End time=0.002" --output ../relmesh "$src/prm/small_bridge.prm") \
+  >relmesh.log 2>&1 || say_fail "the run on a relative Mesh/File failed"
+grep -q "set File *= $work/meshrun/slab.msh" relmesh/parameters.prm ||
+  say_fail "parameters.prm does not record the mesh's absolute path"
+"$exe" --quiet --resume relmesh --set "Time/End time=0.004" >>relmesh.log 2>&1 ||
+  { say_fail "the resume from another working directory failed"; tail -3 relmesh.log; }
 
 [ $fail = 0 ] && echo "checkpoint test passed"
 exit $fail

@@ -32,4 +32,10 @@ namespace livebridge
    *  taken from the parameter file's directory if it exists there. */
   std::string
   resolved_mesh_file(const SceneParameters &parameters);
+
+  /** Set Mesh/File to the absolute path of resolved_mesh_file(), so that
+   *  the run's parameters.prm names the same mesh from any working
+   *  directory (a resume, a rerun); left alone if empty or not found. */
+  void
+  make_mesh_file_absolute(SceneParameters &parameters);
 } // namespace livebridge

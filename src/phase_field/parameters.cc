@@ -245,7 +245,7 @@ namespace livebridge
         "ids 1 = bottom plate (z = -b/2), 2 = top plate (z = +b/2), "
         "3 = outer wall, 4 = axis (or symmetry plane); a relative path is "
         "taken from the working directory, else from the parameter file's "
-        "directory. Empty: a GridGenerator slab "
+        "directory (the run's parameters.prm records the absolute path). "
         "[0,R]x[-b/2,b/2] (axisymmetric), [-R,R]x[-b/2,b/2] (cartesian) or "
         "the cylinder r < R, |z| < b/2 (3D), R = Geometry/Domain radius.",
         Patterns::Anything());
