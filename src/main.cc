@@ -202,6 +202,9 @@ namespace
     livebridge::SceneParameters saved;
     saved.read(saved_file, {});
     parameters.read(cl.prm_file.empty() ? saved_file : cl.prm_file, cl.sets);
+    // both as a fresh run records them (a run made before the record held
+    // the absolute path resumes from where it was started)
+    livebridge::make_mesh_file_absolute(saved);
     livebridge::make_mesh_file_absolute(parameters);
     livebridge::check_resumable(parameters, saved, saved_file);
     livebridge::check_level(parameters);

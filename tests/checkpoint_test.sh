@@ -21,7 +21,8 @@
 #  7. one run at a time: a resume, a run or an --overwrite into the directory
 #     of a running run exits 2 and leaves its files;
 #  8. a run on a relative Mesh/File resumes from another working directory
-#     (parameters.prm records the mesh's absolute path).
+#     (parameters.prm records the mesh's absolute path); one whose record
+#     holds the relative path resumes from the directory it ran in.
 # Usage: checkpoint_test.sh MPIEXEC LIVEBRIDGE SOURCE_DIR WORK_DIR
 set -u
 mpiexec=$1
@@ -241,6 +242,11 @@ grep -q "set File *= $work/meshrun/slab.msh" relmesh/parameters.prm ||
   say_fail "parameters.prm does not record the mesh's absolute path"
 "$exe" --quiet --resume relmesh --set "Time/End time=0.004" >>relmesh.log 2>&1 ||
   { say_fail "the resume from another working directory failed"; tail -3 relmesh.log; }
+# a run directory that records the relative path resumes from where it ran
+sed -i "s|^\( *set File *= \).*slab.msh|\1slab.msh|" relmesh/parameters.prm
+(cd meshrun && "$exe" --quiet --resume ../relmesh --set "Time/End time=0.006") \
+  >>relmesh.log 2>&1 ||
+  { say_fail "a recorded relative Mesh/File: the resume from its directory failed"; tail -3 relmesh.log; }
 
 [ $fail = 0 ] && echo "checkpoint test passed"
 exit $fail
