@@ -32,14 +32,13 @@ timeout 300 /usr/bin/python3 "$src/postprocess/pictures.py" run \
 import json, os, sys
 import numpy as np
 sys.path.insert(0, sys.argv[1])
+sys.path.insert(0, os.path.join(os.path.dirname(sys.argv[1]), "tests"))
 import livebridge_io as lio
 import pictures
+import picture_checks
 run, eps = sys.argv[2], float(sys.argv[3])
-failures = []
-def expect(ok, what):
-    print(("ok   " if ok else "FAIL ") + what)
-    if not ok:
-        failures.append(what)
+checks = picture_checks.Checks()
+expect = checks.expect
 
 series = lio.read_timeseries(run)
 b = lio.read_summary(run)["b_um"]
@@ -74,29 +73,8 @@ for plate, column, z in (("film_bottom", "R_film_bottom_um", -b / 2),
                "um)" % (name, R_area, R_film, dx))
 
 # the pictures
+picture_checks.side_view(checks, run, series["R1_um"][-1], eps, b)
 info = json.load(open(run + "/pictures/pictures.json"))
-side = info["side"]
-img = np.load(os.path.join(run, "pictures", side["array"]))
-px = side["pixel_um"]
-x0, x1, z0, z1 = side["extent_um"]
-zs = z0 + px * (np.arange(img.shape[0]) + 0.5)
-xs = x0 + px * (np.arange(img.shape[1]) + 0.5)
-expect(img.std() > 0.1, "side view is not blank (std %.3f)" % img.std())
-row = img[np.argmin(np.abs(zs))]
-dark = np.where(row < 0.5 * (row[0] + row.min()))[0]
-left, right = xs[dark[0]], xs[dark[-1]]
-R1 = series["R1_um"][-1]
-expect(abs(left + right) <= 2 * px,
-       "side view: the bridge is centred (%.2f, %.2f um)" % (left, right))
-expect(R1 - eps <= right <= R1 + px,
-       "side view: equator edge %.2f um within eps of R1 = %.2f um"
-       % (right, R1))
-plates = np.where(np.all(img == img[0, 0], axis=1) & (img[:, 0] < 0.3))[0]
-inner = zs[plates[plates < img.shape[0] // 2][-1]] + px / 2, \
-    zs[plates[plates > img.shape[0] // 2][0]] - px / 2
-expect(abs(inner[0] + b / 2) <= px and abs(inner[1] - b / 2) <= px,
-       "side view: plates at (%.2f, %.2f) um, b/2 = %.2f um"
-       % (inner[0], inner[1], b / 2))
 bottom = info["bottom"]
 rgb = np.load(os.path.join(run, "pictures", bottom["array"]))
 pb = bottom["pixel_um"]
@@ -106,5 +84,5 @@ lit = np.where(rgb[rgb.shape[0] // 2].max(axis=1) >= 0.5)[0]
 expect(len(lit) > 0 and abs(xb[lit[0]] + xb[lit[-1]]) <= 2 * pb,
        "bottom view: the foot is centred (%.2f, %.2f um)"
        % (xb[lit[0]], xb[lit[-1]]) if len(lit) else "bottom view: a foot")
-sys.exit(1 if failures else 0)
+sys.exit(checks.exit_code())
 PY

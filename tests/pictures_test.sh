@@ -37,14 +37,13 @@ import json, math, os, shutil, sys
 import numpy as np
 import meshio
 sys.path.insert(0, sys.argv[1])
+sys.path.insert(0, os.path.join(os.path.dirname(sys.argv[1]), "tests"))
 import livebridge_io as lio
 import pictures
+import picture_checks
 run, eps = sys.argv[2], float(sys.argv[3])
-failures = []
-def expect(ok, what):
-    print(("ok   " if ok else "FAIL ") + what)
-    if not ok:
-        failures.append(what)
+checks = picture_checks.Checks()
+expect = checks.expect
 
 series = lio.read_timeseries(run)
 prm = lio.read_parameters(run + "/parameters.prm")
@@ -59,7 +58,7 @@ for name in ("phi", "mu", "nutrient_c", "growth_rate_per_h",
              "darcy_pressure_kPa", "darcy_velocity_um_per_h",
              "film_sink_per_h"):
     expect(name in data, "field %s in %s" % (name, last))
-if not failures:
+if not checks.failures:
     c, g = data["nutrient_c"], data["growth_rate_per_h"]
     expect(c.min() >= -1e-6 and c.max() <= 1 + 1e-6, "nutrient in [0, 1]")
     expect(g.min() >= -1e-9 and g.max() <= alpha * (1 + 1e-6) and
@@ -103,29 +102,8 @@ for plate, column in (("film_bottom", "R_film_bottom_um"),
            % (plate, front, R_film, dr))
 
 # the pictures
+picture_checks.side_view(checks, run, series["R1_um"][-1], eps, b)
 info = json.load(open(run + "/pictures/pictures.json"))
-side = info["side"]
-img = np.load(os.path.join(run, "pictures", side["array"]))
-px = side["pixel_um"]
-x0, x1, z0, z1 = side["extent_um"]
-zs = z0 + px * (np.arange(img.shape[0]) + 0.5)
-xs = x0 + px * (np.arange(img.shape[1]) + 0.5)
-expect(img.std() > 0.1, "side view is not blank (std %.3f)" % img.std())
-row = img[np.argmin(np.abs(zs))]
-dark = np.where(row < 0.5 * (row[0] + row.min()))[0]
-left, right = xs[dark[0]], xs[dark[-1]]
-R1 = series["R1_um"][-1]
-expect(abs(left + right) <= 2 * px,
-       "side view: the bridge is centred (%.2f, %.2f um)" % (left, right))
-expect(R1 - eps <= right <= R1 + px,
-       "side view: equator edge %.2f um within eps of R1 = %.2f um"
-       % (right, R1))
-plates = np.where(np.all(img == img[0, 0], axis=1) & (img[:, 0] < 0.3))[0]
-inner = zs[plates[plates < img.shape[0] // 2][-1]] + px / 2, \
-    zs[plates[plates > img.shape[0] // 2][0]] - px / 2
-expect(abs(inner[0] + b / 2) <= px and abs(inner[1] - b / 2) <= px,
-       "side view: plates at (%.2f, %.2f) um, b/2 = %.2f um"
-       % (inner[0], inner[1], b / 2))
 bottom = info["bottom"]
 rgb = np.load(os.path.join(run, "pictures", bottom["array"]))
 ext = bottom["extent_um"]
@@ -141,5 +119,5 @@ expect(os.path.getsize(run + "/pictures/kymograph.png") > 10000,
 if shutil.which("ffmpeg"):
     expect(os.path.getsize(run + "/pictures/movie.mp4") > 1000,
            "movie.mp4 written")
-sys.exit(1 if failures else 0)
+sys.exit(checks.exit_code())
 PY
