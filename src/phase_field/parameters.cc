@@ -195,7 +195,10 @@ namespace livebridge
         "[-] Local error tolerance: a step is rejected when the estimated "
         "local error of phi, max-norm of (phi^{n+1} - linear extrapolation) "
         "times dt/(dt+dt_old) (scaled to the wells; 'bdf2': the Milne "
-        "estimate from the quadratic extrapolation), exceeds it. "
+        "estimate from the quadratic extrapolation), exceeds it. The "
+        "steps after a mesh adaptation whose extrapolation starts from the "
+        "interpolated state (two steps, bdf2 three) are not tested and keep "
+        "their size: that estimate measures the mesh transfer, not the step. "
         "Range 1e-8-1.",
         Patterns::Double(1e-8, 1.0));
       prm.add_parameter("Newton tolerance",

@@ -93,7 +93,7 @@ namespace livebridge
       }
 
       /** Identifies the layout of state.bin in a checkpoint slot. */
-      const std::string checkpoint_format = "livebridge phase field 1";
+      const std::string checkpoint_format = "livebridge phase field 2";
 
       template <int dim>
       Outcome

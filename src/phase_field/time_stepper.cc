@@ -110,7 +110,7 @@ namespace livebridge
     {
       controller.save(ar);
       ar << scheme << stats << energy_before << initial_energy << change
-         << last_dt;
+         << last_dt << steps_on_mesh;
     }
 
     template <int dim>
@@ -119,7 +119,7 @@ namespace livebridge
     {
       controller.load(ar);
       ar >> scheme >> stats >> energy_before >> initial_energy >> change >>
-        last_dt;
+        last_dt >> steps_on_mesh;
     }
 
     template <int dim>
@@ -176,7 +176,15 @@ namespace livebridge
                                  estimate->numerator / estimate->denominator /
                                  scale;
               factor = controller.growth_factor(err, estimate->order);
-              if (controller.too_inaccurate(err, dt))
+              if (steps_on_mesh <= estimate->from.order)
+                {
+                  // phi^n, or an older state of the extrapolation, is an
+                  // interpolation onto the new mesh: the estimate holds the
+                  // relaxation of that transfer, which a shorter step does
+                  // not reduce. Accept the step and keep its size.
+                  factor = 1;
+                }
+              else if (controller.too_inaccurate(err, dt))
                 {
                   ch.reject_step();
                   if (hooks.open)
@@ -211,11 +219,13 @@ namespace livebridge
                      (F - energy_before) / std::abs(initial_energy));
           energy_before = F;
           controller.after_acceptance(dt, factor);
+          ++steps_on_mesh;
           if (parameters.refinement_interval > 0 &&
               stats.steps % parameters.refinement_interval == 0)
             {
               ch.adapt_mesh();
               ++stats.remeshes;
+              steps_on_mesh = 0;
               energy_before = ch.energy();
             }
           return dt;

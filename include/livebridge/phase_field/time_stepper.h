@@ -199,6 +199,11 @@ namespace livebridge
       StepStatistics              stats;
       double                      energy_before, initial_energy;
       double                      change = 0, last_dt = 0;
+      /** Accepted steps since the last mesh adaptation (a large number
+       *  before the first): an error estimate whose extrapolation starts
+       *  from a state interpolated onto the new mesh measures the transfer,
+       *  not the step (docs/numerics.md). */
+      unsigned int steps_on_mesh = 1u << 30;
     };
   } // namespace phase_field
 } // namespace livebridge
