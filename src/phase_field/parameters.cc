@@ -195,12 +195,20 @@ namespace livebridge
         "[-] Local error tolerance: a step is rejected when the estimated "
         "local error of phi, max-norm of (phi^{n+1} - linear extrapolation) "
         "times dt/(dt+dt_old) (scaled to the wells; 'bdf2': the Milne "
-        "estimate from the quadratic extrapolation), exceeds it. The "
-        "steps after a mesh adaptation whose extrapolation starts from the "
-        "interpolated state (two steps, bdf2 three) are not tested and keep "
-        "their size: that estimate measures the mesh transfer, not the step. "
+        "estimate from the quadratic extrapolation), exceeds it. "
         "Range 1e-8-1.",
         Patterns::Double(1e-8, 1.0));
+      prm.add_parameter(
+        "Test steps after remeshing",
+        test_steps_after_remesh,
+        "[-] false: the steps after a mesh adaptation whose extrapolation "
+        "starts from the interpolated state (two steps, bdf2 three) are "
+        "accepted untested and keep the controller's size, because their "
+        "estimate measures the mesh transfer rather than the step. About 30 % "
+        "fewer Newton iterations in bridge.prm at the same k; in the "
+        "obstacle-energy small_bridge.prm it moves t_rupture by 1.7 % "
+        "(docs/numerics.md). true: every step is tested.",
+        Patterns::Bool());
       prm.add_parameter("Newton tolerance",
                         newton_tolerance,
                         "[-] Newton stops when its update of phi is below "

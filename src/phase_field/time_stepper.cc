@@ -176,7 +176,8 @@ namespace livebridge
                                  estimate->numerator / estimate->denominator /
                                  scale;
               factor = controller.growth_factor(err, estimate->order);
-              if (steps_on_mesh <= estimate->from.order)
+              if (!parameters.test_steps_after_remesh &&
+                  steps_on_mesh <= estimate->from.order)
                 {
                   // phi^n, or an older state of the extrapolation, is an
                   // interpolation onto the new mesh: the estimate holds the

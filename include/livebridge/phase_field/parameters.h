@@ -77,9 +77,12 @@ namespace livebridge
       double      max_dt     = 1.0;
       double      tolerance  = 1.0e-3;
       /** Largest factor by which one accepted step may grow the next. */
-      double       max_step_growth  = 2.0;
-      double       newton_tolerance = 1.0e-9;
-      unsigned int max_newton       = 12;
+      double max_step_growth = 2.0;
+      /** false: the steps on a new mesh whose extrapolation starts from the
+       *  interpolated state are accepted untested at their size. */
+      bool         test_steps_after_remesh = true;
+      double       newton_tolerance        = 1.0e-9;
+      unsigned int max_newton              = 12;
       /** Stop when a step of Maximum time step changes phi by less than
        *  this (scaled to the wells) (0: never). */
       double steady_state_change = 0.0;
