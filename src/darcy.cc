@@ -114,8 +114,13 @@ namespace livebridge
               &source,
     const bool korteweg)
   {
-    this->matrix = 0;
-    this->rhs    = 0;
+    // K grad p . grad q does not depend on the phase: the matrix (and its
+    // AMG hierarchy) is assembled once per mesh, each solve after the first
+    // assembles the rhs only
+    const bool assemble_matrix = !this->amg;
+    if (assemble_matrix)
+      this->matrix = 0;
+    this->rhs = 0;
     FEValues<dim>                        fv(this->fe,
                      quadrature,
                      update_values | update_gradients |
@@ -130,13 +135,23 @@ namespace livebridge
     std::vector<double>                  mu(quadrature.size());
     std::vector<Tensor<1, dim>>          grad_phi(quadrature.size());
     std::vector<types::global_dof_index> indices(n);
+    std::vector<double> phase_local(phase_dof.get_fe().n_dofs_per_cell());
     for (const auto &cell : this->dofs.active_cell_iterators())
       if (cell->is_locally_owned())
         {
           fv.reinit(cell);
-          fv_phase.reinit(this->matching_cell(cell, phase_dof));
-          fv_phase[mu_x].get_function_values(phase, mu);
-          fv_phase[phi_x].get_function_gradients(phase, grad_phi);
+          if (korteweg)
+            {
+              const auto phase_cell = this->matching_cell(cell, phase_dof);
+              fv_phase.reinit(phase_cell);
+              phase_cell->get_dof_values(phase,
+                                         phase_local.begin(),
+                                         phase_local.end());
+              fv_phase[mu_x].get_function_values_from_local_dof_values(
+                phase_local, mu);
+              fv_phase[phi_x].get_function_gradients_from_local_dof_values(
+                phase_local, grad_phi);
+            }
           cell_matrix = 0;
           cell_rhs    = 0;
           const std::size_t first =
@@ -158,10 +173,17 @@ namespace livebridge
                 }
             }
           cell->get_dof_indices(indices);
-          this->constraints.distribute_local_to_global(
-            cell_matrix, cell_rhs, indices, this->matrix, this->rhs);
+          if (assemble_matrix)
+            this->constraints.distribute_local_to_global(
+              cell_matrix, cell_rhs, indices, this->matrix, this->rhs);
+          else
+            // the local matrix carries the inhomogeneities into the rhs
+            this->constraints.distribute_local_to_global(cell_rhs,
+                                                         indices,
+                                                         this->rhs,
+                                                         cell_matrix);
         }
-    return this->solve_assembled_system();
+    return this->solve_assembled_system(assemble_matrix);
   }
 
   template <int dim>

@@ -57,23 +57,31 @@ namespace livebridge
     matrix.reinit(owned, owned, dsp, tria.get_communicator());
     rhs.reinit(owned, tria.get_communicator());
     field.reinit(owned, relevant, tria.get_communicator());
+    amg.reset();
   }
 
   template <int dim>
   unsigned int
-  ScalarField<dim>::solve_assembled_system()
+  ScalarField<dim>::solve_assembled_system(const bool matrix_assembled)
   {
-    matrix.compress(VectorOperation::add);
+    if (matrix_assembled)
+      matrix.compress(VectorOperation::add);
     rhs.compress(VectorOperation::add);
-    TrilinosWrappers::PreconditionAMG                 amg;
-    TrilinosWrappers::PreconditionAMG::AdditionalData data;
-    data.elliptic = true;
-    amg.initialize(matrix, data);
+    if (!amg)
+      {
+        TrilinosWrappers::PreconditionAMG::AdditionalData data;
+        data.elliptic = true;
+        amg           = std::make_unique<TrilinosWrappers::PreconditionAMG>();
+        amg->initialize(matrix, data);
+      }
+    // from zero, not from the previous field: the nutrient matrix is
+    // ill-conditioned (diffusivity ratio up to 1e8), and a solve started
+    // from the last field keeps its slow error modes from step to step
     Vector x(rhs);
     x = 0;
     SolverControl    control(1000, 1e-12 * rhs.l2_norm() + 1e-300);
     SolverCG<Vector> cg(control);
-    cg.solve(matrix, x, rhs, amg);
+    cg.solve(matrix, x, rhs, *amg);
     constraints.distribute(x);
     field = x;
     return control.last_step();

@@ -5,9 +5,11 @@
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
 
+#include <memory>
 #include <set>
 
 namespace livebridge
@@ -53,9 +55,16 @@ namespace livebridge
     }
 
   protected:
-    /** Solve matrix x = rhs by CG + AMG into the field; CG iterations. */
+    /**
+     * Solve matrix x = rhs by CG + AMG into the field; CG iterations. The
+     * AMG hierarchy is built on the first matrix after setup() and kept for
+     * the later solves on that mesh: it preconditions a nearby SPD matrix
+     * as well (only the CG count changes, not the tolerance). CG starts
+     * from zero. @p matrix_assembled: the matrix was assembled into for
+     * this solve (false: only the rhs).
+     */
     unsigned int
-    solve_assembled_system();
+    solve_assembled_system(bool matrix_assembled = true);
 
     /** The cell of @p other (same triangulation) matching @p cell. */
     typename dealii::DoFHandler<dim>::active_cell_iterator
@@ -85,5 +94,7 @@ namespace livebridge
     dealii::AffineConstraints<double>                        constraints;
     dealii::TrilinosWrappers::SparseMatrix                   matrix;
     Vector                                                   field, rhs;
+    /** The AMG hierarchy of this mesh (reset by setup()). */
+    std::unique_ptr<dealii::TrilinosWrappers::PreconditionAMG> amg;
   };
 } // namespace livebridge

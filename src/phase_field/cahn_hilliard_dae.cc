@@ -72,6 +72,9 @@ namespace livebridge
       assemble_newton_system(1.0 / alpha, true);
       dae_mode = false;
       update_block_preconditioner(1.0 / alpha);
+      // IDA lags this Jacobian over its Newton iterations and steps: factor
+      // it once, and each of its solves is one pair of triangular solves
+      request_refactorisation();
     }
 
     template <int dim>

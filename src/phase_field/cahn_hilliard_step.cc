@@ -85,7 +85,11 @@ namespace livebridge
                                               const bool   with_matrix)
     {
       if (with_matrix)
-        system_matrix = 0;
+        {
+          system_matrix = 0;
+          if (direct_solver_cache)
+            direct_solver_cache->current = false;
+        }
       system_rhs              = 0;
       const FreeEnergy &e     = *settings.energy;
       const Mobility   &M_of  = settings.mobility;
@@ -136,6 +140,9 @@ namespace livebridge
         }
       std::vector<double> fphi(face_quadrature.size()),
         fphi_old(face_quadrature.size());
+      // the cell's coefficients of each state, read once per cell (the
+      // FEValues views then evaluate them without another global lookup)
+      std::vector<double> local(n), local_old(n), local_older(n);
 
       for (const auto &cell : dof_handler.active_cell_iterators())
         if (cell->is_locally_owned())
@@ -143,15 +150,31 @@ namespace livebridge
             cell_matrix = 0;
             cell_rhs    = 0;
             fe_values.reinit(cell);
-            fe_values[phi_x].get_function_values(solution, phi);
-            fe_values[phi_x].get_function_values(old_solution, phi_old);
+            cell->get_dof_values(solution, local.begin(), local.end());
+            cell->get_dof_values(old_solution,
+                                 local_old.begin(),
+                                 local_old.end());
+            const auto &phi_view = fe_values[phi_x];
+            const auto &mu_view  = fe_values[mu_x];
+            phi_view.get_function_values_from_local_dof_values(local, phi);
+            phi_view.get_function_values_from_local_dof_values(local_old,
+                                                               phi_old);
             if (three_levels)
-              fe_values[phi_x].get_function_values(older_solution, phi_older);
-            fe_values[phi_x].get_function_gradients(solution, grad_phi);
-            fe_values[mu_x].get_function_values(solution, mu);
-            fe_values[mu_x].get_function_gradients(solution, grad_mu);
+              {
+                cell->get_dof_values(older_solution,
+                                     local_older.begin(),
+                                     local_older.end());
+                phi_view.get_function_values_from_local_dof_values(local_older,
+                                                                   phi_older);
+              }
+            phi_view.get_function_gradients_from_local_dof_values(local,
+                                                                  grad_phi);
+            mu_view.get_function_values_from_local_dof_values(local, mu);
+            mu_view.get_function_gradients_from_local_dof_values(local,
+                                                                 grad_mu);
             if (lagged_flux)
-              fe_values[mu_x].get_function_gradients(old_solution, grad_mu_old);
+              mu_view.get_function_gradients_from_local_dof_values(local_old,
+                                                                   grad_mu_old);
             const std::size_t first = cell->active_cell_index() * nq;
             for (unsigned int q = 0; q < nq; ++q)
               {
@@ -248,8 +271,10 @@ namespace livebridge
                      cell->face(f)->boundary_id() == boundary::top_plate))
                   {
                     fe_face.reinit(cell, f);
-                    fe_face[phi_x].get_function_values(solution, fphi);
-                    fe_face[phi_x].get_function_values(old_solution, fphi_old);
+                    fe_face[phi_x].get_function_values_from_local_dof_values(
+                      local, fphi);
+                    fe_face[phi_x].get_function_values_from_local_dof_values(
+                      local_old, fphi_old);
                     for (unsigned int q = 0; q < face_quadrature.size(); ++q)
                       {
                         const double w =
@@ -303,7 +328,9 @@ namespace livebridge
       /** Factors exist (of some earlier Jacobian on this mesh). */
       bool factored = false;
       /** The last GMRES solve was slow: refactorise at the next solve. */
-      bool                               refactor = false;
+      bool refactor = false;
+      /** The factors are of system_matrix as it is now: one direct solve. */
+      bool                               current = false;
       boost::signals2::scoped_connection connection;
 
       /** Apply the stored LU factors: dst = LU^{-1} src. */
@@ -377,6 +404,14 @@ namespace livebridge
     }
 
     template <int dim>
+    void
+    CahnHilliard<dim>::request_refactorisation()
+    {
+      if (direct_solver_cache)
+        direct_solver_cache->refactor = true;
+    }
+
+    template <int dim>
     unsigned int
     CahnHilliard<dim>::solve_linear(Vector &update)
     {
@@ -395,6 +430,7 @@ namespace livebridge
               cache->solver.reset();
               cache->valid    = false;
               cache->factored = false;
+              cache->current  = false;
             });
         }
       DirectSolverCache      &cache = *direct_solver_cache;
@@ -415,6 +451,13 @@ namespace livebridge
             throw std::runtime_error("Amesos symbolic factorisation failed");
           cache.matrix = &A;
           cache.valid  = true;
+        }
+      if (cache.factored && cache.current)
+        {
+          update = 0;
+          cache.vmult(update, system_rhs);
+          constraints.distribute(update);
+          return 1;
         }
       unsigned int iterations = 0;
       if (settings.reuse_factorisation && cache.factored && !cache.refactor)
@@ -447,6 +490,7 @@ namespace livebridge
         }
       cache.factored = true;
       cache.refactor = false;
+      cache.current  = true;
       update         = 0;
       cache.vmult(update, system_rhs);
       constraints.distribute(update);
@@ -551,12 +595,12 @@ namespace livebridge
           u.add(1.0, du);
           solution = u;
           ++info.newton_iterations;
-          double max_du = 0;
+          // du is not ghosted: its k-th local entry is the k-th owned DoF
+          const double *du_local = du.trilinos_vector()[0];
+          double        max_du   = 0;
           for (unsigned int k = 0; k < is_phi.size(); ++k)
             if (is_phi[k])
-              max_du =
-                std::max(max_du,
-                         std::abs(du[locally_owned.nth_index_in_set(k)]));
+              max_du = std::max(max_du, std::abs(du_local[k]));
           max_du  = Utilities::MPI::max(max_du, mpi_communicator);
           last_du = max_du;
           if (!std::isfinite(max_du) || max_du > 10 * scale)

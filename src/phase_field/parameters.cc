@@ -133,7 +133,9 @@ namespace livebridge
         "them (relative reduction 1e-10, at most 30 iterations); the matrix "
         "is refactorised when GMRES needs more than 8 iterations or fails. "
         "false: factorise every Newton matrix. Same results to the Newton "
-        "tolerance; true is several times faster when the steps are small.",
+        "tolerance; true is several times faster when the steps are small. "
+        "With Scheme = ida each Jacobian IDA sets up is factorised once and "
+        "its solves are direct, either way.",
         Patterns::Bool());
 
       prm.enter_subsection("Time stepping");

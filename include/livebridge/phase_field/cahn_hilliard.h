@@ -358,6 +358,11 @@ namespace livebridge
       forget_solver_state();
 
     private:
+      /** Factorise the assembled matrix at the next direct solve instead of
+       *  solving it by GMRES on older factors. */
+      void
+      request_refactorisation();
+
       /** phi, mu, rank and level of the cells and what @p more adds (the
        *  coupling terms' fields) into @p data_out, patches built; @p rank
        *  and @p level hold the cell data. */
