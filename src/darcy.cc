@@ -118,6 +118,10 @@ namespace livebridge
     // AMG hierarchy) is assembled once per mesh, each solve after the first
     // assembles the rhs only
     const bool assemble_matrix = !this->amg;
+    // the local matrix is needed for the rhs only where constraints are
+    // inhomogeneous
+    const bool local_matrix =
+      assemble_matrix || this->constraints.has_inhomogeneities();
     if (assemble_matrix)
       this->matrix = 0;
     this->rhs = 0;
@@ -165,9 +169,10 @@ namespace livebridge
                 korteweg ? K * mu[q] * grad_phi[q] : Tensor<1, dim>();
               for (unsigned int i = 0; i < n; ++i)
                 {
-                  for (unsigned int j = 0; j < n; ++j)
-                    cell_matrix(i, j) +=
-                      w * K * fv.shape_grad(i, q) * fv.shape_grad(j, q);
+                  if (local_matrix)
+                    for (unsigned int j = 0; j < n; ++j)
+                      cell_matrix(i, j) +=
+                        w * K * fv.shape_grad(i, q) * fv.shape_grad(j, q);
                   cell_rhs(i) += w * (G * fv.shape_value(i, q) +
                                       force * fv.shape_grad(i, q));
                 }
@@ -176,12 +181,16 @@ namespace livebridge
           if (assemble_matrix)
             this->constraints.distribute_local_to_global(
               cell_matrix, cell_rhs, indices, this->matrix, this->rhs);
-          else
+          else if (local_matrix)
             // the local matrix carries the inhomogeneities into the rhs
             this->constraints.distribute_local_to_global(cell_rhs,
                                                          indices,
                                                          this->rhs,
                                                          cell_matrix);
+          else
+            this->constraints.distribute_local_to_global(cell_rhs,
+                                                         indices,
+                                                         this->rhs);
         }
     return this->solve_assembled_system(assemble_matrix);
   }
