@@ -10,6 +10,10 @@
 
 #include <livebridge/scalar_field.h>
 
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
 namespace livebridge
 {
   using namespace dealii;
@@ -67,21 +71,63 @@ namespace livebridge
     if (matrix_assembled)
       matrix.compress(VectorOperation::add);
     rhs.compress(VectorOperation::add);
-    if (!amg)
-      {
-        TrilinosWrappers::PreconditionAMG::AdditionalData data;
-        data.elliptic = true;
-        amg           = std::make_unique<TrilinosWrappers::PreconditionAMG>();
-        amg->initialize(matrix, data);
-      }
+    // The hierarchy is kept while the matrix changes with phi. A matrix
+    // whose coefficients have moved too far from it (an interface that
+    // travelled across cells since it was built) shows as slow CG: then it
+    // is rebuilt on the current matrix and the solve is repeated.
+    const auto build_amg = [this]() {
+      TrilinosWrappers::PreconditionAMG::AdditionalData data;
+      data.elliptic = true;
+      amg           = std::make_unique<TrilinosWrappers::PreconditionAMG>();
+      amg->initialize(matrix, data);
+    };
+    const bool fresh = !amg;
+    if (fresh)
+      build_amg();
     // from zero, not from the previous field: the nutrient matrix is
     // ill-conditioned (diffusivity ratio up to 1e8), and a solve started
     // from the last field keeps its slow error modes from step to step
-    Vector x(rhs);
-    x = 0;
-    SolverControl    control(1000, 1e-12 * rhs.l2_norm() + 1e-300);
-    SolverCG<Vector> cg(control);
-    cg.solve(matrix, x, rhs, *amg);
+    Vector             x(rhs);
+    const double       target         = 1e-12 * rhs.l2_norm() + 1e-300;
+    const unsigned int max_iterations = 1000;
+    const unsigned int kept_limit =
+      fresh ? max_iterations
+            : std::min(max_iterations, 2 * amg_fresh_iterations + 20);
+    SolverControl control(kept_limit, target);
+    bool          converged = false;
+    try
+      {
+        x = 0;
+        SolverCG<Vector>(control).solve(matrix, x, rhs, *amg);
+        converged = true;
+      }
+    catch (const SolverControl::NoConvergence &)
+      {
+      }
+    if (!converged && !fresh)
+      {
+        build_amg();
+        control.set_max_steps(max_iterations);
+        try
+          {
+            x = 0;
+            SolverCG<Vector>(control).solve(matrix, x, rhs, *amg);
+            converged = true;
+          }
+        catch (const SolverControl::NoConvergence &)
+          {
+          }
+        amg_fresh_iterations = control.last_step();
+      }
+    else if (fresh)
+      amg_fresh_iterations = control.last_step();
+    if (!converged)
+      throw std::runtime_error(
+        "CG with AMG on a quasi-static field (nutrient or Darcy pressure) "
+        "reduced the residual only to " +
+        std::to_string(control.last_value()) + " (target " +
+        std::to_string(target) + ") in " + std::to_string(control.last_step()) +
+        " iterations");
     constraints.distribute(x);
     field = x;
     return control.last_step();

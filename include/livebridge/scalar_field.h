@@ -94,7 +94,10 @@ namespace livebridge
     dealii::AffineConstraints<double>                        constraints;
     dealii::TrilinosWrappers::SparseMatrix                   matrix;
     Vector                                                   field, rhs;
-    /** The AMG hierarchy of this mesh (reset by setup()). */
+    /** The AMG hierarchy of this mesh (reset by setup()), built on the
+     *  matrix of an earlier solve. */
     std::unique_ptr<dealii::TrilinosWrappers::PreconditionAMG> amg;
+    /** CG iterations of the first solve with the present hierarchy. */
+    unsigned int amg_fresh_iterations = 0;
   };
 } // namespace livebridge

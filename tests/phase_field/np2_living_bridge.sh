@@ -22,7 +22,9 @@ fi
 # not fill): a read of a freed vector sees a garbage size every time, not
 # only when the heap happens to have reused it
 export GLIBC_TUNABLES=${GLIBC_TUNABLES:+$GLIBC_TUNABLES:}glibc.malloc.tcache_count=0:glibc.malloc.perturb=85
-sets=(--set "Time/End time=0.003" --set "Output/Interval=0.001")
+# a tight step tolerance: at least 10 steps (two remeshes) by t = 0.003 h
+sets=(--set "Time/End time=0.003" --set "Output/Interval=0.001"
+  --set "Phase field/Time stepping/Tolerance=1e-3")
 for np in 1 2; do
   if ! timeout 90 "$mpiexec" -np $np "$exe" "${sets[@]}" \
     --output "$work/np$np" "$src/prm/bridge.prm" >"$work/np$np.log" 2>&1; then
