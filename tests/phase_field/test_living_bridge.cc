@@ -72,6 +72,24 @@ TEST(LivingBridge, BridgeFilmSpeedAndMassBalance)
   EXPECT_LT(*last.V_film_um3, 1.5 * Q * 6);
 }
 
+// bridge.prm at a loose step tolerance: steps long enough to carry the
+// interface across cells between two remeshes. The nutrient's AMG
+// hierarchy, kept from an earlier matrix of the mesh, is rebuilt when CG
+// slows down (before it was, CG stalled in the first hour and the run
+// failed); the films still advance at v_s and tissue is conserved.
+TEST(LivingBridge, LargeStepsKeepTheQuasiStaticFieldsSolvable)
+{
+  const auto out =
+    pf_test::run_prm("bridge.prm",
+                     {"Time/End time=5",
+                      "Output/Interval=1",
+                      "Phase field/Time stepping/Tolerance=5e-2"},
+                     "living_bridge_large_steps");
+  ASSERT_EQ(out.records.size(), 6u);
+  EXPECT_NEAR(out.final_time, 5.0, 1e-9);
+  expect_films_at_v_s_and_books_closed(out, 2, "large steps");
+}
+
 // cylinder_limit.prm, coarse and short: the fitted k of R1(t) is within
 // 0.1 alpha lambda of alpha lambda - 2 h v_s / b on both sides of b_crit.
 TEST(LivingBridge, CylinderLimitRecoversTheOdeSlope)
