@@ -108,6 +108,14 @@ namespace livebridge
   }
 
   template <int dim>
+  void
+  LivingBridge<dim>::forget_solver_state()
+  {
+    for (auto &term : terms)
+      term->forget_solver_state();
+  }
+
+  template <int dim>
   std::vector<typename CouplingTerm<dim>::SeriesFile>
   LivingBridge<dim>::write_series(const std::string &directory,
                                   const unsigned int counter,

@@ -39,7 +39,11 @@ export OMPI_MCA_rmaps_base_oversubscribe=1
 cd "$work" || exit 1
 prm=$src/prm/bridge.prm
 t_end=0.008
+# the step tolerance of 1e-3: short steps, so that the np = 2 runs stay on
+# the mesh path of np = 1 (at the scene's 2e-2 the mesh of t = 0.004 h
+# differs by a few cells)
 base=(--quiet --set "Output/Interval=0.001"
+  --set "Phase field/Time stepping/Tolerance=1e-3"
   --set "Phase field/Reuse factorisation=false")
 fail=0
 say_fail() {

@@ -20,7 +20,9 @@ if [ "$(id -u)" = 0 ]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 fi
 export OMPI_MCA_rmaps_base_oversubscribe=1
+# step tolerance 1e-3: short steps keep np = 2 on the mesh path of np = 1
 sets=(--quiet --set "Time/End time=0.003" --set "Output/Interval=0.001"
+  --set "Phase field/Time stepping/Tolerance=1e-3"
   --set "Output/Format=hdf5" --set "Output/Checkpoint interval=0")
 for np in 1 2; do
   timeout 200 "$mpiexec" -np $np "$exe" "${sets[@]}" --output np$np \

@@ -157,6 +157,14 @@ namespace livebridge
     {
       return {};
     }
+    /** Drop what the term's solvers keep from earlier solves
+     *  (preconditioners built on earlier matrices). Called where a
+     *  checkpoint is written, so that the run going on and a run resumed
+     *  from the checkpoint take the same path. */
+    virtual void
+    forget_solver_state()
+    {
+    }
     /** Write the state a resumed run needs (between steps) into a
      *  checkpoint; a term whose fields follow from phi^n keeps nothing. */
     virtual void

@@ -163,6 +163,11 @@ namespace livebridge
     void
     add_output(dealii::DataOut<dim>   &data_out,
                const StepContext<dim> &step) override;
+    void
+    forget_solver_state() override
+    {
+      darcy.forget_solver_state();
+    }
 
   private:
     phase_field::CahnHilliard<dim> &ch;

@@ -93,6 +93,9 @@ namespace livebridge
                  unsigned int       counter,
                  double             t) const;
 
+    /** Every term's CouplingTerm::forget_solver_state(). */
+    void
+    forget_solver_state();
     /** Every term's state, between steps (checkpoints). */
     void
     save(CheckpointOut &ar) const;

@@ -136,6 +136,11 @@ namespace livebridge
     add_output(dealii::DataOut<dim>   &data_out,
                const StepContext<dim> &step) override;
     void
+    forget_solver_state() override
+    {
+      nutrient.forget_solver_state();
+    }
+    void
     save(CheckpointOut &ar) const override;
     void
     load(CheckpointIn &ar) override;

@@ -38,6 +38,14 @@ namespace livebridge
     void
     setup();
 
+    /** Drop the AMG hierarchy kept from earlier solves: the next solve
+     *  builds it on its own matrix, as a run resumed here would. */
+    void
+    forget_solver_state()
+    {
+      amg.reset();
+    }
+
     /** L2 error against @p exact (r-weighted, without 2 pi). */
     double
     l2_error(const dealii::Function<dim> &exact) const;

@@ -223,6 +223,7 @@ namespace livebridge
             }
           store.commit(t);
           ch.forget_solver_state();
+          bridge.forget_solver_state();
           clock.reset();
         };
         ProgressLine progress(log, t_end, root);
