@@ -94,32 +94,28 @@ namespace livebridge
       fresh ? max_iterations
             : std::min(max_iterations, 2 * amg_fresh_iterations + 20);
     SolverControl control(kept_limit, target);
-    bool          converged = false;
-    try
-      {
-        x = 0;
-        SolverCG<Vector>(control).solve(matrix, x, rhs, *amg);
-        converged = true;
-      }
-    catch (const SolverControl::NoConvergence &)
-      {
-      }
+    const auto    cg_from_zero = [&]() {
+      try
+        {
+          x = 0;
+          SolverCG<Vector>(control).solve(matrix, x, rhs, *amg);
+          return true;
+        }
+      catch (const SolverControl::NoConvergence &)
+        {
+          return false;
+        }
+    };
+    bool converged = cg_from_zero();
+    bool rebuilt   = fresh;
     if (!converged && !fresh)
       {
         build_amg();
+        rebuilt = true;
         control.set_max_steps(max_iterations);
-        try
-          {
-            x = 0;
-            SolverCG<Vector>(control).solve(matrix, x, rhs, *amg);
-            converged = true;
-          }
-        catch (const SolverControl::NoConvergence &)
-          {
-          }
-        amg_fresh_iterations = control.last_step();
+        converged = cg_from_zero();
       }
-    else if (fresh)
+    if (rebuilt)
       amg_fresh_iterations = control.last_step();
     if (!converged)
       throw std::runtime_error(
