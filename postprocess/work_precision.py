@@ -15,7 +15,9 @@ degree and mesh kind. Scenes:
                  deg (prm/verification/static_bridge.prm, np = 1) relaxed to
                  equilibrium; the error is max(|R1/R1_YL - 1|, |r_c/r_c_YL - 1|)
                  against the quasi-static level's Young-Laplace bridge of the
-                 volume the user set, 4/3 pi R0^3.
+                 volume the user set, 4/3 pi R0^3; the same case at the
+                 quasi-static level (the reference) and in 3D on coarse
+                 meshes.
   small_bridge, bridge, cylinder_limit, forced_rupture
                  the living-bridge scenes of prm/ at every model level: the
                  cylinder ODE, the quasi-static level and the phase field at
@@ -23,8 +25,9 @@ degree and mesh kind. Scenes:
                  (t_rupture and R1*, k, k, the gap at tearing and t_rupture)
                  against the phase field's epsilon -> 0 value.
   levels         no runs: the model-level chart of the four living scenes
-                 from their CSVs, and the cheapest set-up per observable
-                 that meets the scene's accuracy target.
+                 and the static bridge from their CSVs, and the cheapest
+                 set-up per observable that meets the scene's accuracy
+                 target.
   sessile_cap    a 120-degree cap of a 40 µm aggregate (prm/verification/
                  sessile_drop.prm, np = 1); the error is |angle - 120 deg|, the
                  angle of the spherical cap with the volume of {phi > 1/2} and
@@ -76,6 +79,22 @@ def scheme(name):
 
 def degree(p):
     return ["Phase field/Degree=%d" % p]
+
+
+#: The static scenes' accuracy target for R1 and r_c (relative).
+STATIC_TARGET = 0.005
+
+
+#: The static bridge's families on the model-level chart.
+STATIC_LEVEL_FAMILIES = ("obstacle Q2, 4 cells/2eps", "quasistatic",
+                         "3D obstacle Q2, 2 cells/2eps")
+
+
+def static_3d(p, width):
+    """--sets of the static bridge in 3D at degree p, eps = width."""
+    return ["Geometry/Dimension=3", "Mesh/Min level=1",
+            "Mesh/Cells per interface=2", "Phase field/Degree=%d" % p,
+            "Phase field/Interface width=%g" % width]
 
 
 #: scene -> families: name -> list of (point label, --sets); a family whose
@@ -143,6 +162,15 @@ SCENES = {
                            "Phase field/Interface width=4"]),
                 ("eps 2", ["Phase field/Free energy=tissue",
                            "Phase field/Interface width=2"])],
+            # the sharp-interface level is the reference itself; the cylinder
+            # ODE has only theta = 90 deg and cannot run this case
+            "quasistatic": [("quasistatic", ["Model/Level=quasistatic"])],
+            # 3D on the full cylinder: coarse cells far from the bridge (Min
+            # level 1) and 2 cells per 2 eps keep it to minutes on 2 cores
+            "3D obstacle Q1, 2 cells/2eps": [
+                ("eps 12", static_3d(1, 12))],
+            "3D obstacle Q2, 2 cells/2eps": [
+                ("eps 12", static_3d(2, 12)), ("eps 8", static_3d(2, 8))],
         }),
     "sessile_cap": dict(
         prm="prm/verification/sessile_drop.prm", np=1, common=[],
@@ -453,7 +481,11 @@ def plot(name, rows, path, note):
                       r["status"] not in ("completed", "no prediction")]
             style = "--" if family.startswith("FEniCSx") else "-"
             good.sort(key=lambda r: r["wall_s"])
-            text = family + (" (%d failed)" % len(failed) if failed else "")
+            exact = [r for r in rows if r["family"] == family and
+                     r["status"] == "completed" and r.get(key) == 0.0]
+            text = family + (" (%d failed)" % len(failed) if failed else "") \
+                + (" (the reference: error 0, %.1f s)" % exact[0]["wall_s"]
+                   if exact and not good else "")
             line, = ax.loglog([r["wall_s"] for r in good],
                               [r[key] for r in good], style,
                               marker=markers[k % len(markers)], label=text)
@@ -476,6 +508,11 @@ def plot(name, rows, path, note):
                     ax.annotate("scene's target", (ax.get_xlim()[0], target),
                                 fontsize=6, color="red", xytext=(4, 2),
                                 textcoords="offset points")
+        if name == "static_bridge":
+            ax.axhline(STATIC_TARGET, color="red", lw=0.8, ls="--")
+            ax.annotate("scene's target", (ax.get_xlim()[0], STATIC_TARGET),
+                        fontsize=6, color="red", xytext=(4, 2),
+                        textcoords="offset points")
         if name == "pfhub_1b" and note:
             ax.axhline(note, color="grey", lw=0.8, ls=":")
             ax.annotate("reference error bar", (ax.get_xlim()[0], note),
@@ -495,7 +532,13 @@ def plot(name, rows, path, note):
 
 
 def level_of(family):
-    return family.split(" ")[0] + (" 3D" if " 3D" in family else "")
+    """The model level of a family: its first word if that names a reduced
+    level, else the phase field in 2D or (" 3D" in the name) 3D."""
+    first = family.split(" ")[0]
+    if first in ("ode", "quasistatic"):
+        return first
+    return "phasefield 3D" if "3D" in family.split(",")[0].split() \
+        else "phasefield"
 
 
 def cheapest(rows, key, target, bar=0.0):
@@ -514,8 +557,16 @@ def levels_chart(out, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    panels = [(name, observable) for name in LIVING
-              for observable in LIVING[name]["observables"]]
+    # (scene, CSV error column, title, relative error bar of the reference,
+    # target); the static bridge's reference is the sharp-interface bridge
+    # itself, solved to round-off
+    panels = [(name, "error_" + key, "%s: %s" % (name, key),
+               abs(bar / reference), target)
+              for name in LIVING
+              for key, reference, bar, _, target in
+              LIVING[name]["observables"]]
+    panels.append(("static_bridge", "error", "static_bridge: R1 and r_c",
+                   0.0, STATIC_TARGET))
     columns = 3
     fig, axes = plt.subplots(math.ceil(len(panels) / columns), columns,
                              figsize=(4.2 * columns, 3.4 *
@@ -527,11 +578,12 @@ def levels_chart(out, path):
     print("| scene | observable | target | cheapest set-up that meets it | "
           "error | wall s |")
     print("|---|---|---|---|---|---|")
-    for ax, (name, (key, reference, bar, _, target)) in zip(
-            axes.flat, panels):
+    for ax, (name, error_key, title, bar, target) in zip(axes.flat, panels):
         csv_path = os.path.join(out, "work_precision_%s.csv" % name)
         rows = read_csv(csv_path) if os.path.exists(csv_path) else []
-        error_key = "error_" + key
+        if name == "static_bridge":
+            # one curve per level: the scene's own set-up at each eps
+            rows = [r for r in rows if r["family"] in STATIC_LEVEL_FAMILIES]
         for level, (marker, colour) in style.items():
             points = sorted([r for r in rows if level_of(r["family"]) == level
                              and r["status"] == "completed" and
@@ -542,7 +594,8 @@ def levels_chart(out, path):
                           [r[error_key] for r in points], "-" + marker,
                           color=colour, label=level)
                 for r in points:
-                    ax.annotate(r["point"] if level == "phasefield" else "",
+                    ax.annotate(r["point"] if level.startswith("phasefield")
+                                else "",
                                 (r["wall_s"], r[error_key]), fontsize=6,
                                 xytext=(3, 3), textcoords="offset points")
             if points:
@@ -551,20 +604,27 @@ def levels_chart(out, path):
                        and r["status"] in ("completed", "no prediction") and
                        not (isinstance(r.get(error_key), float) and
                             math.isfinite(r[error_key]))]
-            if missing:
-                ax.annotate("%s: not predicted" % level, (0.02, 0.02 + 0.07 *
+            exact = [r for r in rows if level_of(r["family"]) == level
+                     and r["status"] == "completed" and
+                     r.get(error_key) == 0.0]
+            note = "%s: not predicted" % level if missing else \
+                "%s: the reference itself, %.1f s" % (
+                    level, exact[0]["wall_s"]) if exact else ""
+            if note:
+                ax.annotate(note, (0.02, 0.02 + 0.07 *
                             list(style).index(level)), xycoords="axes fraction",
                             fontsize=6, color=colour)
         ax.axhline(target, color="red", lw=0.8, ls="--")
-        ax.axhline(abs(bar / reference), color="grey", lw=0.8, ls=":")
-        ax.set_title("%s: %s" % (name, key), fontsize=8)
+        if bar > 0:
+            ax.axhline(bar, color="grey", lw=0.8, ls=":")
+        ax.set_title(title, fontsize=8)
         ax.set_xlabel("wall time (s)", fontsize=7)
         ax.set_ylabel("relative error", fontsize=7)
         ax.tick_params(labelsize=6)
         ax.grid(True, which="both", lw=0.3)
-        best = cheapest(rows, error_key, target, abs(bar / reference))
+        best = cheapest(rows, error_key, target, bar)
         print("| %s | %s | %g %% | %s | %s | %s |" % (
-            name, key, 100 * target,
+            name, title.split(": ", 1)[1], 100 * target,
             "%s, %s" % (best["family"], best["point"]) if best else "none",
             "%.2g %%" % (100 * best[error_key]) if best else "-",
             "%.1f" % best["wall_s"] if best else "-"))
