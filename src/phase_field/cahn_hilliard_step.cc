@@ -14,6 +14,7 @@
 #include <Amesos.h>
 #include <Amesos_BaseSolver.h>
 #include <Epetra_LinearProblem.h>
+#include <Teuchos_ParameterList.hpp>
 
 #include <boost/signals2.hpp>
 
@@ -447,6 +448,17 @@ namespace livebridge
           if (!cache.solver)
             throw std::runtime_error(std::string("Amesos solver ") + name +
                                      " is not available");
+          if (settings.linear_solver == "mumps")
+            {
+              // no row/column scaling (ICNTL(8) = 0): the Newton matrices
+              // are assembled in consistent units, and MUMPS's automatic
+              // scaling took 15-20 % of every factorisation (docs/numerics.md)
+              Teuchos::ParameterList list;
+              list.sublist("mumps").set("ICNTL(8)", 0);
+              if (cache.solver->SetParameters(list) != 0)
+                throw std::runtime_error(
+                  "Amesos MUMPS rejected its parameters");
+            }
           if (cache.solver->SymbolicFactorization() != 0)
             throw std::runtime_error("Amesos symbolic factorisation failed");
           cache.matrix = &A;

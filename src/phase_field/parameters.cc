@@ -119,7 +119,8 @@ namespace livebridge
         linear_solver,
         "Linear solver of the Newton steps: 'direct' (Trilinos Amesos KLU, "
         "gathers the matrix on rank 0; fastest for 2D) or 'mumps' (Amesos "
-        "MUMPS, distributed factorisation) or 'amg' (GMRES, relative "
+        "MUMPS, distributed factorisation, no row/column scaling) or 'amg' "
+        "(GMRES, relative "
         "reduction 1e-8, with a block preconditioner of scalar Trilinos ML "
         "V-cycles on the mass and a factorised Schur complement; memory and "
         "time grow about linearly with the DoFs: for 3D and many ranks, "
