@@ -662,7 +662,9 @@ def main():
                         help="with --family: run only these points (by "
                         "label) and merge them into the CSV")
     parser.add_argument("--from-csv", action="store_true",
-                        help="redraw from the CSV without running")
+                        help="redraw from the CSV without running (the "
+                        "living scenes' errors are recomputed against the "
+                        "converged values above)")
     args = parser.parse_args()
     if args.scene == "levels":
         levels_chart(args.out, os.path.join(args.out, "model_levels.png"))
@@ -685,6 +687,21 @@ def main():
                         row["error_%g" % t] = abs(F - reference[t])
                 if isinstance(row.get("error_%g" % PFHUB_TIMES[-1]), float):
                     row["error"] = row["error_%g" % PFHUB_TIMES[-1]]
+            sis.write_csv(csv_path, rows)
+        if args.scene in LIVING:
+            # the errors against the converged values of this script, from
+            # the observables in the CSV
+            for row in rows:
+                if row["status"] != "completed":
+                    continue
+                errors = []
+                for key, reference, _, _, _ in scene["observables"]:
+                    value = row.get(key)
+                    if isinstance(value, float) and math.isfinite(value):
+                        row["error_" + key] = abs(value / reference - 1)
+                        errors.append(row["error_" + key])
+                if errors:
+                    row["error"] = max(errors)
             sis.write_csv(csv_path, rows)
     else:
         reference = None
