@@ -402,19 +402,27 @@ def measure_bridge(directory, case, out):
                 error=max(abs(e1), abs(e2)))
 
 
-def measure_living(directory, observables):
-    """Each observable of summary.json and its relative error."""
-    summary = lio.read_summary(directory)
-    row, errors = {}, []
+def living_errors(row, observables):
+    """Set the relative error of each observable the row holds, and "error",
+    the largest of them (NaN if it predicts none)."""
+    errors = []
     for key, reference, _, _, _ in observables:
-        value = summary.get(key)
-        value = math.nan if value is None else float(value)
-        row[key] = value
-        row["error_" + key] = abs(value / reference - 1)
-        if math.isfinite(value):
+        value = row.get(key)
+        if isinstance(value, float) and math.isfinite(value):
+            row["error_" + key] = abs(value / reference - 1)
             errors.append(row["error_" + key])
     row["error"] = max(errors) if errors else math.nan
     return row
+
+
+def measure_living(directory, observables):
+    """Each observable of summary.json and its relative error."""
+    summary = lio.read_summary(directory)
+    row = {}
+    for key, _, _, _, _ in observables:
+        value = summary.get(key)
+        row[key] = math.nan if value is None else float(value)
+    return living_errors(row, observables)
 
 
 def measure_cap(directory, theta):
@@ -534,7 +542,8 @@ def plot(name, rows, path, note):
 
 def level_of(family):
     """The model level of a family: its first word if that names a reduced
-    level, else the phase field in 2D or (" 3D" in the name) 3D."""
+    level, else the phase field: 3D if "3D" is a word of the name before its
+    first comma, 2D otherwise."""
     first = family.split(" ")[0]
     if first in ("ode", "quasistatic"):
         return first
@@ -693,16 +702,8 @@ def main():
             # the errors against the converged values of this script, from
             # the observables in the CSV
             for row in rows:
-                if row["status"] != "completed":
-                    continue
-                errors = []
-                for key, reference, _, _, _ in scene["observables"]:
-                    value = row.get(key)
-                    if isinstance(value, float) and math.isfinite(value):
-                        row["error_" + key] = abs(value / reference - 1)
-                        errors.append(row["error_" + key])
-                if errors:
-                    row["error"] = max(errors)
+                if row["status"] == "completed":
+                    living_errors(row, scene["observables"])
             sis.write_csv(csv_path, rows)
     else:
         reference = None
