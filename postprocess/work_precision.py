@@ -248,10 +248,10 @@ LIVING = {
     "forced_rupture": dict(
         prm="prm/forced_rupture.prm", np=1, common=[],
         observables=[
-            ("gap_at_tearing_over_b", 2.2907, 0.0018,
-             "quartic, eps = 4, 2, 1 µm (lower bound)", 0.02),
-            ("t_rupture_h", 12.392, 0.019,
-             "quartic, eps = 4, 2, 1 µm (lower bound)", 0.02)],
+            ("gap_at_tearing_over_b", 2.2892, 0.0010,
+             "quartic, eps = 4, 2, 1 µm", 0.02),
+            ("t_rupture_h", 12.377, 0.010, "quartic, eps = 4, 2, 1 µm",
+             0.02)],
         families={
             "ode": LEVELS[:1], "quasistatic": LEVELS[1:],
             "phasefield 2D quartic Q1": [
