@@ -39,7 +39,9 @@ namespace livebridge
                       Patterns::Double(0.0, 1.0e4));
     prm.add_parameter("Stop at rupture",
                       stop_at_rupture,
-                      "Stop the run at rupture. Reduced levels always stop "
+                      "Stop the run at rupture: the phase-field level stops at "
+                      "the step where the rupture test fires and records it "
+                      "as the last output. Reduced levels always stop "
                       "(they have no shape after rupture); the phase-field "
                       "level otherwise follows the two pieces to End time.",
                       Patterns::Bool());

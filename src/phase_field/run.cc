@@ -248,7 +248,13 @@ namespace livebridge
               last_dt = stepper.last_step();
               // rupture at step resolution (the outputs repeat the check)
               if (rupture.watching() && t < next_output * (1 - 1e-12))
-                rupture.check(ch.shape_measures(), t, bridge.gap());
+                {
+                  rupture.check(ch.shape_measures(), t, bridge.gap());
+                  // a run to stop at rupture ends at this step (the state
+                  // after a pinch-off is stiff and of no further use)
+                  if (rupture.ruptured() && parameters.model.stop_at_rupture)
+                    stop = true;
+                }
               if (pf.steady_state_change > 0 &&
                   stepper.last_change() < pf.steady_state_change &&
                   stepper.at_maximum_step())

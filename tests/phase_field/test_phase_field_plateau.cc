@@ -61,7 +61,7 @@ TEST(PhaseFieldPlateau, PinchesAbovePiR)
     pf_test::run_scene("plateau_rayleigh.prm",
                        {"Geometry/Plate gap=" + std::to_string(1.1 * M_PI * R),
                         "Time/End time=40",
-                        "Output/Interval=2",
+                        "Output/Interval=3",
                         "Model/Stop at rupture=true"},
                        "plateau_unstable");
   const auto a = asymmetry(out);
@@ -80,6 +80,11 @@ TEST(PhaseFieldPlateau, PinchesAbovePiR)
   ASSERT_TRUE(last.r_contact_top_um && last.R_neck_um);
   EXPECT_LT(*last.R_neck_um, 2 * 3.0);
   EXPECT_GT(*last.r_contact_top_um, 1.2 * R);
+  // the run ends at the step where the test fires: t_rupture lies within
+  // that last step
+  ASSERT_TRUE(last.dt_h);
+  EXPECT_GE(last.t_h, out.result.t_rupture);
+  EXPECT_LE(last.t_h - out.result.t_rupture, *last.dt_h * (1 + 1e-9));
   EXPECT_LT(std::abs(out.final_volume - out.initial_volume),
             1e-10 * out.initial_volume);
   EXPECT_LE(out.max_energy_increase, 1e-12);
