@@ -80,13 +80,24 @@ if worst > tol:
              f"relative (tolerance {tol:g})")
 sa = json.load(open(a + "/summary.json"))
 sb = json.load(open(b + "/summary.json"))
+# k is the least-squares slope of R1 over the rows: rows that agree to tol
+# (|dR1| <= tol max R1) bound its difference by tol max R1 sum|t - tm| /
+# sum (t - tm)^2, far more than tol |k| over a short run
+ts = [float(x["t_h"]) for x in ra if x["R1_um"]]
+tm = sum(ts) / max(len(ts), 1)
+spread = sum((t - tm) ** 2 for t in ts)
+slope_bound = (tol * max(abs(float(x["R1_um"])) for x in ra if x["R1_um"])
+               * sum(abs(t - tm) for t in ts) / spread) if spread > 0 else 0
 for k in ("status", "ruptured", "t_rupture_h", "k_um_per_h", "steps"):
     if k == "steps" and tol > 0:
         continue
+    numeric = isinstance(sa.get(k), float) and isinstance(sb.get(k), float)
+    allowed = (slope_bound if k == "k_um_per_h" else tol * abs(sa[k])
+               ) if numeric else 0
     if sa.get(k) != sb.get(k) and not (
-        tol > 0 and isinstance(sa.get(k), float)
-        and abs(sa[k] - sb[k]) <= tol * abs(sa[k])):
-        sys.exit(f"{b}: summary {k} = {sb.get(k)}, {a}: {sa.get(k)}")
+        tol > 0 and numeric and abs(sa[k] - sb[k]) <= allowed):
+        sys.exit(f"{b}: summary {k} = {sb.get(k)}, {a}: {sa.get(k)}"
+                 f" (allowed difference {allowed:.2g})")
 if abs(sa["max_mass_balance_error"] - sb["max_mass_balance_error"]) > 1e-12:
     sys.exit(f"{b}: max_mass_balance_error {sb['max_mass_balance_error']}, "
              f"{a}: {sa['max_mass_balance_error']}")
