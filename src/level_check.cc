@@ -331,6 +331,28 @@ namespace livebridge
               ida_needs("not with the Korteweg-driven Darcy flow (Model/Flow "
                         "= darcy with Flow/Korteweg = true)");
           }
+        if (pf.coarse_levels_first > 0)
+          {
+            const std::string name  = "Mesh/Coarse levels first";
+            const std::string value = std::to_string(pf.coarse_levels_first);
+            if (!(pf.steady_state_change > 0))
+              throw_input_error(parameters,
+                                name,
+                                value,
+                                "needs a steady-state run (Phase field/Time "
+                                "stepping/Steady state change > 0)");
+            if (pf.scheme == "ida")
+              throw_input_error(parameters,
+                                name,
+                                value,
+                                "not with Scheme = ida (a fixed mesh)");
+            if (pf.refinement_interval == 0)
+              throw_input_error(parameters,
+                                name,
+                                value,
+                                "needs an adaptive mesh (Mesh/Refinement "
+                                "interval > 0)");
+          }
         if (pf.scheme == "stabilised linear" &&
             pf.free_energy == "tissue obstacle")
           throw_input_error(parameters,

@@ -316,6 +316,17 @@ namespace livebridge
         "fraction of the cost of refining the whole interface "
         "(docs/numerics.md). Range 0-4.",
         Patterns::Integer(0, 4));
+      prm.add_parameter(
+        "Coarse levels first",
+        coarse_levels_first,
+        "[-] Steady-state runs (Time stepping/Steady state change > 0): "
+        "reach the steady state with the interface this many levels below "
+        "Max level first, then refine the interface one level and settle "
+        "again from Initial time step, until Max level (nested iteration). "
+        "The transient is paid on the coarse mesh; the answer is the steady "
+        "state at Max level, and max_bridge_volume_defect counts the outputs "
+        "from the last refinement on. 0: off. Range 0-3.",
+        Patterns::Integer(0, 3));
       prm.leave_subsection();
 
       prm.enter_subsection("Initial condition");

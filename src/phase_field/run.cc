@@ -93,7 +93,7 @@ namespace livebridge
       }
 
       /** Identifies the layout of state.bin in a checkpoint slot. */
-      const std::string checkpoint_format = "livebridge phase field 2";
+      const std::string checkpoint_format = "livebridge phase field 3";
 
       template <int dim>
       Outcome
@@ -109,6 +109,11 @@ namespace livebridge
         CahnHilliard<dim>    ch(comm, settings);
         ch.make_mesh();
         choose_max_level(ch, settings, pf);
+        // nested iteration: levels of the interface still below Max level
+        unsigned int coarse_levels =
+          std::min(pf.coarse_levels_first,
+                   settings.max_level - settings.min_level);
+        ch.set_max_level(settings.max_level - coarse_levels);
 
         // A resume reads the loop's state and the core's first, the state
         // of the modules once they exist (the same archive, in order).
@@ -188,7 +193,8 @@ namespace livebridge
             bridge.load(*saved);
             stepper.load(*saved);
             recorder.load(*saved);
-            *saved >> rupture;
+            *saved >> rupture >> coarse_levels;
+            ch.set_max_level(settings.max_level - coarse_levels);
             saved.reset();
           }
         const double    t_end = parameters.time.end_time;
@@ -213,7 +219,7 @@ namespace livebridge
                 bridge.save(ar);
                 stepper.save(ar);
                 recorder.save(ar);
-                ar << rupture;
+                ar << rupture << coarse_levels;
               }
               std::ofstream file(slot + "/state.bin", std::ios::binary);
               file << bytes.str();
@@ -258,7 +264,34 @@ namespace livebridge
               if (pf.steady_state_change > 0 &&
                   stepper.last_change() < pf.steady_state_change &&
                   stepper.at_maximum_step())
-                stop = true;
+                {
+                  if (coarse_levels == 0)
+                    stop = true;
+                  else
+                    {
+                      // settled on the coarser interface: one level finer,
+                      // then settle again
+                      --coarse_levels;
+                      ch.set_max_level(settings.max_level - coarse_levels);
+                      ch.adapt_mesh();
+                      stepper.restart();
+                      // the coarse levels are a predictor: the defect is
+                      // that of the outputs at the finer levels
+                      out.result.max_bridge_volume_defect = 0;
+                      if (root)
+                        {
+                          progress.clear();
+                          log << "steady at t = " << t
+                              << " h on the interface level "
+                              << settings.max_level - coarse_levels - 1
+                              << ": refined to level "
+                              << settings.max_level - coarse_levels << " ("
+                              << stepper.statistics().steps << " steps, "
+                              << stepper.statistics().newton_iterations
+                              << " Newton iterations so far)" << std::endl;
+                        }
+                    }
+                }
               if (pf.max_steps > 0 &&
                   stepper.statistics().steps >= pf.max_steps)
                 stop = true;
@@ -316,6 +349,9 @@ namespace livebridge
             t >= t_end * (1 - 1e-12))
           checkpoint();
 
+        // a nested iteration started on coarser interface cells
+        if (pf.coarse_levels_first > 0)
+          out.min_cell_size = ch.min_cell_size();
         const StepStatistics &st     = stepper.statistics();
         out.records                  = recorder.records();
         out.result.ruptured          = rupture.ruptured();

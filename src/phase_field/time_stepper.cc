@@ -233,6 +233,16 @@ namespace livebridge
         }
     }
 
+    template <int dim>
+    void
+    TimeStepper<dim>::restart()
+    {
+      controller = StepController(parameters);
+      scheme.restart();
+      steps_on_mesh = 0;
+      energy_before = ch.energy();
+    }
+
     template class TimeStepper<2>;
     template class TimeStepper<3>;
   } // namespace phase_field

@@ -121,6 +121,7 @@ TEST(LivingBridge, MovingPlatesConserveVolume)
     pf_test::run_scene("static_bridge.prm",
                        {"Geometry/Plate separation speed=20",
                         "Phase field/Time stepping/Steady state change=0",
+                        "Mesh/Coarse levels first=0",
                         "Phase field/Time stepping/Maximum time step=0.05",
                         "Time/End time=1",
                         "Output/Interval=0.25"},

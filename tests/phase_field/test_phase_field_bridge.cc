@@ -99,6 +99,10 @@ TEST(PhaseFieldBridge, Theta150)
 {
   check_bridge(100, 0.3, 150);
 }
+TEST(PhaseFieldBridge, Theta90Small)
+{
+  check_bridge(50, 0.3, 90);
+}
 
 // Initial condition/Perturbation on the compressed sphere: the radius
 // Rs (1 + a sin(pi z/b)) seeds the antisymmetric mode (a wider foot on the
@@ -111,7 +115,9 @@ TEST(PhaseFieldBridge, PerturbedSphereKeepsV0)
                        {"Geometry/Aggregate radius=100",
                         "Geometry/Compression ratio=0.3",
                         "Initial condition/Perturbation=0.1",
-                        "Phase field/Time stepping/Maximum steps=1"},
+                        "Phase field/Time stepping/Maximum steps=1",
+                        // the initial shape on the scene's finest mesh
+                        "Mesh/Coarse levels first=0"},
                        "perturbed_sphere");
   const auto &first = out.records.front();
   ASSERT_TRUE(first.V_bridge_um3 && first.r_contact_top_um &&
@@ -128,4 +134,35 @@ TEST(PhaseFieldBridge, PerturbedSphereKeepsV0)
   EXPECT_NEAR(*first.V_bridge_um3 / V0, 1.0, 1e-3);
   EXPECT_NEAR(*first.r_contact_top_um / top, 1.0, 1e-3);
   EXPECT_NEAR(*first.r_contact_bottom_um / bottom, 1.0, 1e-3);
+}
+
+// Mesh/Coarse levels first: the transient on interface cells two levels
+// coarser, then refined and settled again, ends at the equilibrium of the
+// full resolution (the same mesh level, R1 and r_c to 1e-4) with the
+// tissue budget exact.
+TEST(PhaseFieldBridge, NestedIterationSettlesAtTheSameEquilibrium)
+{
+  // the scene's Q2 (at Q1 the direct run stalls with a pinned contact
+  // line, r_c 2 % below R1 at 90 degrees, and the nested one does not)
+  const std::vector<std::string> sets        = {"Output/Interval=1e5",
+                                                "Mesh/Coarse levels first=0"};
+  auto                           nested_sets = sets;
+  nested_sets.back()                         = "Mesh/Coarse levels first=2";
+  const auto direct = pf_test::run_scene("static_bridge.prm", sets, "direct");
+  const auto nested =
+    pf_test::run_scene("static_bridge.prm", nested_sets, "nested");
+  const auto &a = direct.final_shape, &b = nested.final_shape;
+  ASSERT_TRUE(a.R1 && a.r_contact_bottom && b.R1 && b.r_contact_bottom);
+  std::cout << "direct: R1 " << *a.R1 << " r_c " << *a.r_contact_bottom
+            << " steps " << direct.result.steps << " Newton "
+            << direct.newton_iterations << " | nested: R1 " << *b.R1 << " r_c "
+            << *b.r_contact_bottom << " steps " << nested.result.steps
+            << " Newton " << nested.newton_iterations << std::endl;
+  EXPECT_EQ(nested.max_level, direct.max_level);
+  EXPECT_DOUBLE_EQ(nested.min_cell_size, direct.min_cell_size);
+  EXPECT_NEAR(*b.R1 / *a.R1, 1.0, 1e-4);
+  EXPECT_NEAR(*b.r_contact_bottom / *a.r_contact_bottom, 1.0, 1e-4);
+  EXPECT_NEAR(nested.n_dofs, direct.n_dofs, 0.02 * direct.n_dofs);
+  EXPECT_LT(std::abs(nested.final_volume - nested.initial_volume),
+            1e-10 * nested.initial_volume);
 }

@@ -4,6 +4,8 @@
 #include <livebridge/phase_field/parameters.h>
 #include <livebridge/phase_field/time_stepper.h>
 
+#include <stdexcept>
+
 namespace livebridge
 {
   namespace phase_field
@@ -69,6 +71,13 @@ namespace livebridge
       save(CheckpointOut &ar) const override;
       void
       load(CheckpointIn &ar) override;
+      /** Not supported: IDA integrates a fixed mesh (an input check keeps
+       *  Mesh/Coarse levels first at 0 with it). */
+      void
+      restart() override
+      {
+        throw std::logic_error("IdaStepper::restart: a fixed mesh");
+      }
 
     private:
       const PhaseFieldParameters &parameters;

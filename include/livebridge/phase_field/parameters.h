@@ -68,6 +68,9 @@ namespace livebridge
       double refinement_threshold = 0;
       /** Extra levels for interface cells near the plates (contact lines). */
       unsigned int plate_refinement_levels = 0;
+      /** Nested iteration of a steady-state run: levels below Max level at
+       *  which the steady state is reached first (0: off). */
+      unsigned int coarse_levels_first = 0;
 
       // --- Time stepping ---
       /** implicit | convex splitting | bdf2 */

@@ -127,6 +127,13 @@ namespace livebridge
       /** Book an accepted step of size @p dt. */
       void
       accept(double dt);
+      /** Forget the accepted steps: the next step is a first step. */
+      void
+      restart()
+      {
+        previous = {{0, 0}};
+        accepted = 0;
+      }
 
       /** The history of accepted steps (checkpoints). */
       template <class Archive>

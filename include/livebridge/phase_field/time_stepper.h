@@ -148,6 +148,10 @@ namespace livebridge
       /** Read what save() wrote; the core holds the saved state already. */
       virtual void
       load(CheckpointIn &ar) = 0;
+      /** Start again from Initial time step, as on a new run, from the
+       *  core's current state on its current mesh (nested iteration). */
+      virtual void
+      restart() = 0;
     };
 
     template <int dim>
@@ -189,6 +193,8 @@ namespace livebridge
       save(CheckpointOut &ar) const override;
       void
       load(CheckpointIn &ar) override;
+      void
+      restart() override;
 
     private:
       const PhaseFieldParameters &parameters;
