@@ -86,8 +86,14 @@ STATIC_TARGET = 0.005
 
 
 #: The static bridge's families on the model-level chart.
-STATIC_LEVEL_FAMILIES = ("obstacle Q2, 4 cells/2eps", "quasistatic",
+STATIC_LEVEL_FAMILIES = ("obstacle Q2, 4 cells/2eps",
+                         "obstacle Q2, 4 cells/2eps, nested (shipped)",
+                         "quasistatic",
                          "3D obstacle Q2, 2 cells/2eps")
+
+
+#: The static bridge's runs without the scene's nested iteration.
+DIRECT = ["Mesh/Coarse levels first=0"]
 
 
 def static_3d(p, width):
@@ -145,22 +151,28 @@ SCENES = {
         case=(75, 0.2, 120),
         families={
             "obstacle Q2, 4 cells/2eps": [
+                ("eps 8", DIRECT + ["Phase field/Interface width=8"]),
+                ("eps 4", DIRECT + ["Phase field/Interface width=4"]),
+                ("eps 2", DIRECT + ["Phase field/Interface width=2"])],
+            # the scene as shipped: the transient two interface levels
+            # coarser (Mesh/Coarse levels first = 2)
+            "obstacle Q2, 4 cells/2eps, nested (shipped)": [
                 ("eps 8", ["Phase field/Interface width=8"]),
                 ("eps 4", ["Phase field/Interface width=4"]),
                 ("eps 2", ["Phase field/Interface width=2"])],
             "obstacle Q1, 4 cells/2eps": [
-                ("eps 8", degree(1) + ["Phase field/Interface width=8"]),
-                ("eps 4", degree(1) + ["Phase field/Interface width=4"]),
-                ("eps 2", degree(1) + ["Phase field/Interface width=2"])],
+                ("eps 8", DIRECT + degree(1) + ["Phase field/Interface width=8"]),
+                ("eps 4", DIRECT + degree(1) + ["Phase field/Interface width=4"]),
+                ("eps 2", DIRECT + degree(1) + ["Phase field/Interface width=2"])],
             "obstacle Q2, eps 4, cells/2eps": [
-                ("2 cells", ["Mesh/Cells per interface=2"]),
-                ("8 cells", ["Mesh/Cells per interface=8"])],
+                ("2 cells", DIRECT + ["Mesh/Cells per interface=2"]),
+                ("8 cells", DIRECT + ["Mesh/Cells per interface=8"])],
             "quartic Q2, 4 cells/2eps": [
-                ("eps 8", ["Phase field/Free energy=tissue",
+                ("eps 8", DIRECT + ["Phase field/Free energy=tissue",
                            "Phase field/Interface width=8"]),
-                ("eps 4", ["Phase field/Free energy=tissue",
+                ("eps 4", DIRECT + ["Phase field/Free energy=tissue",
                            "Phase field/Interface width=4"]),
-                ("eps 2", ["Phase field/Free energy=tissue",
+                ("eps 2", DIRECT + ["Phase field/Free energy=tissue",
                            "Phase field/Interface width=2"])],
             # the sharp-interface level is the reference itself; the cylinder
             # ODE has only theta = 90 deg and cannot run this case
@@ -168,9 +180,10 @@ SCENES = {
             # 3D on the full cylinder: coarse cells far from the bridge (Min
             # level 1) and 2 cells per 2 eps keep it to minutes on 2 cores
             "3D obstacle Q1, 2 cells/2eps": [
-                ("eps 12", static_3d(1, 12))],
+                ("eps 12", DIRECT + static_3d(1, 12))],
             "3D obstacle Q2, 2 cells/2eps": [
-                ("eps 12", static_3d(2, 12)), ("eps 8", static_3d(2, 8))],
+                ("eps 12", DIRECT + static_3d(2, 12)),
+                ("eps 8", DIRECT + static_3d(2, 8))],
         }),
     "sessile_cap": dict(
         prm="prm/verification/sessile_drop.prm", np=1, common=[],
