@@ -11,6 +11,9 @@ degree and mesh kind. Scenes:
                  number per time). The FEniCSx peer
                  (postprocess/peers/fenicsx_pfhub1b.py, P1 x P1, theta = 1/2,
                  Newton + MUMPS, adaptive dt) is its own curve.
+  pfhub_1b_1e4   five of those set-ups to t = 1e4, the error |F - F_ref| at
+                 t = 1e4 (--reference "1e4=F"): shown, not used to rank, since
+                 late times are decided by discrete coarsening events.
   static_bridge  an axisymmetric bridge at R0 = 75 µm, C = 0.2, theta = 120
                  deg (prm/verification/static_bridge.prm, np = 1) relaxed to
                  equilibrium; the error is max(|R1/R1_YL - 1|, |r_c/r_c_YL - 1|)
@@ -39,8 +42,9 @@ machine: the script prints the load average before and after. A failed run
 is a point of the CSV with its status and reason, drawn as a cross on the top
 edge of the chart and counted in the legend; it never stops the script.
 
-  work_precision.py --scene pfhub_1b|static_bridge|sessile_cap|small_bridge|
-                            bridge|cylinder_limit|forced_rupture|levels
+  work_precision.py --scene pfhub_1b|pfhub_1b_1e4|static_bridge|sessile_cap|
+                            small_bridge|bridge|cylinder_limit|
+                            forced_rupture|levels
       [--out DIR] [--reference RUN_DIR | --reference "1e2=129.84,1e3=74.25"]
       [--family NAME [--point LABEL]...]... [--from-csv]
 
@@ -145,6 +149,22 @@ SCENES = {
             "FEniCSx P1 200x200, Tol 1e-2, 1e-4": [
                 ("Tol 1e-2", ["--cells", "200", "--tolerance", "1e-2"]),
                 ("Tol 1e-4", ["--cells", "200", "--tolerance", "1e-4"])],
+        }),
+    # t = 1e4: decided by coarsening events, so shown, not used to rank
+    "pfhub_1b_1e4": dict(
+        prm="prm/verification/pfhub_bm1b.prm", np=2,
+        common=["Time/End time=10000", "Output/Interval=100"],
+        times=(10000.0,),
+        families={
+            "ida Q3 32x32, Tol 1e-3, 1e-5 (shipped)": [
+                ("Tol 1e-3", scheme("ida") + levels(4) + tol(1e-3)),
+                ("Tol 1e-5", scheme("ida") + levels(4) + tol(1e-5))],
+            "bdf2 Q3 16x16, Tol 1e-3": [
+                ("16x16", scheme("bdf2") + levels(3) + tol(1e-3))],
+            "bdf2 Q2 32x32, Tol 1e-3": [
+                ("32x32", scheme("bdf2") + degree(2) + levels(4) + tol(1e-3))],
+            "FEniCSx P1 triangles, Tol 1e-3": [
+                ("100x100", ["--cells", "100", "--tolerance", "1e-3"])],
         }),
     "static_bridge": dict(
         prm="prm/verification/static_bridge.prm", np=1, common=[],
@@ -284,10 +304,11 @@ def run_dir(out, scene, family, label):
     return os.path.join(out, "runs", scene + "_" + safe)
 
 
-def run_peer(options, directory, np_):
+def run_peer(options, directory, np_, end_time=1000.0):
     """The FEniCSx peer; returns (wall_s, status, reason, energies)."""
     command = (["mpirun", "-np", str(np_)] if np_ > 1 else []) + [
-        "/usr/bin/python3", PEER, "--end-time", "1000", "--interval", "100",
+        "/usr/bin/python3", PEER, "--end-time", "%g" % end_time,
+        "--interval", "100",
         "--output", directory] + list(options)
     env = dict(os.environ, **(lio.MPI_ENVIRONMENT if np_ > 1 else {}))
     start = time.perf_counter()
@@ -324,23 +345,33 @@ def run_livebridge(scene, sets, directory):
     return wall, status, reason
 
 
+def times_of(name):
+    """The output times at which a PFHub scene measures F."""
+    return SCENES[name].get("times", PFHUB_TIMES)
+
+
 def pfhub_energies(directory):
     series = lio.read_timeseries(directory, required=("t_h", "energy"))
     return {float(t): float(F) for t, F in zip(series["t_h"], series["energy"])}
 
 
-def parse_reference(text):
-    """--reference: a run directory (its F at PFHUB_TIMES) or "t=F,t=F"."""
+def parse_reference(text, times=PFHUB_TIMES):
+    """--reference: a run directory (its F at the times) or "t=F,t=F"."""
     if os.path.isdir(text):
         energies = pfhub_energies(text)
-        missing = [t for t in PFHUB_TIMES if t not in energies]
+        missing = [t for t in times if t not in energies]
         if missing:
             sys.exit("work_precision.py: --reference %s has no F at t = %s"
                      % (text, missing))
-        return {t: energies[t] for t in PFHUB_TIMES}, text
+        return {t: energies[t] for t in times}, text
     try:
         pairs = dict(item.split("=") for item in text.split(","))
-        return {float(t): float(F) for t, F in pairs.items()}, "given"
+        reference = {float(t): float(F) for t, F in pairs.items()}
+        missing = [t for t in times if t not in reference]
+        if missing:
+            sys.exit("work_precision.py: --reference %r has no F at t = %s"
+                     % (text, missing))
+        return reference, "given"
     except ValueError:
         sys.exit("work_precision.py: --reference must be a run directory or "
                  "'1e2=F,1e3=F', not %r" % text)
@@ -351,7 +382,8 @@ def run_point(name, scene, family, label, sets, out, reference):
     row = dict(scene=name, family=family, point=label, status="",
                reason="", wall_s=math.nan, load_before=load_average())
     if family.startswith("FEniCSx"):
-        wall, status, reason, energies = run_peer(sets, directory, scene["np"])
+        wall, status, reason, energies = run_peer(
+            sets, directory, scene["np"], max(times_of(name)))
     else:
         wall, status, reason = run_livebridge(scene, sets, directory)
         energies = None
@@ -360,14 +392,14 @@ def run_point(name, scene, family, label, sets, out, reference):
     if status != "completed":
         return row
     try:
-        if name == "pfhub_1b":
+        if name.startswith("pfhub_1b"):
             if energies is None:
                 energies = pfhub_energies(directory)
-            for t in PFHUB_TIMES:
+            for t in times_of(name):
                 F = energies.get(t, math.nan)
                 row["F_%g" % t] = F
                 row["error_%g" % t] = abs(F - reference[t])
-            row["error"] = row["error_%g" % PFHUB_TIMES[-1]]
+            row["error"] = row["error_%g" % times_of(name)[-1]]
         elif name == "static_bridge":
             row.update(measure_bridge(directory, scene["case"], out))
         elif name in LIVING:
@@ -472,9 +504,9 @@ def read_csv(path):
 
 
 def error_keys(name):
-    if name == "pfhub_1b":
+    if name.startswith("pfhub_1b"):
         return [("error_%g" % t, "|F - F_ref| at t = %g" % t)
-                for t in PFHUB_TIMES]
+                for t in times_of(name)]
     if name == "static_bridge":
         return [("error", "max(|R1/R1_YL - 1|, |r_c/r_c_YL - 1|)")]
     if name in LIVING:
@@ -535,7 +567,7 @@ def plot(name, rows, path, note):
             ax.annotate("scene's target", (ax.get_xlim()[0], STATIC_TARGET),
                         fontsize=6, color="red", xytext=(4, 2),
                         textcoords="offset points")
-        if name == "pfhub_1b" and note:
+        if name.startswith("pfhub_1b") and note:
             ax.axhline(note, color="grey", lw=0.8, ls=":")
             ax.annotate("reference error bar", (ax.get_xlim()[0], note),
                         fontsize=6, color="grey", xytext=(4, 2),
@@ -699,17 +731,18 @@ def main():
 
     if args.from_csv:
         rows = read_csv(csv_path)
-        if args.scene == "pfhub_1b" and args.reference:
+        if args.scene.startswith("pfhub_1b") and args.reference:
             # the errors against another reference, from the F in the CSV
-            reference, source = parse_reference(args.reference)
+            times = times_of(args.scene)
+            reference, source = parse_reference(args.reference, times)
             print("F_ref: %s (%s)" % (reference, source))
             for row in rows:
-                for t in PFHUB_TIMES:
+                for t in times:
                     F = row.get("F_%g" % t)
                     if isinstance(F, float):
                         row["error_%g" % t] = abs(F - reference[t])
-                if isinstance(row.get("error_%g" % PFHUB_TIMES[-1]), float):
-                    row["error"] = row["error_%g" % PFHUB_TIMES[-1]]
+                if isinstance(row.get("error_%g" % times[-1]), float):
+                    row["error"] = row["error_%g" % times[-1]]
             sis.write_csv(csv_path, rows)
         if args.scene in LIVING:
             # the errors against the converged values of this script, from
@@ -720,10 +753,11 @@ def main():
             sis.write_csv(csv_path, rows)
     else:
         reference = None
-        if args.scene == "pfhub_1b":
+        if args.scene.startswith("pfhub_1b"):
             if not args.reference:
-                parser.error("pfhub_1b needs --reference")
-            reference, source = parse_reference(args.reference)
+                parser.error("%s needs --reference" % args.scene)
+            reference, source = parse_reference(args.reference,
+                                                times_of(args.scene))
             print("F_ref: %s (%s)" % (reference, source))
         print("load average before: %s" % load_average())
         rows = []
