@@ -138,6 +138,19 @@ else
   echo "FAIL [failed run keeps its outputs]: exit $rc, $(cat stderr)"; fail=1
 fi
 
+# A nested iteration cut short by End time ends on a coarse interface
+# level: exit 1 and the reason, not a completed run.
+rm -rf out
+"$exe" --output out --set "Time/End time=1" \
+  "$src/prm/verification/static_bridge.prm" >stdout 2>stderr
+rc=$?
+if [ "$rc" -eq 1 ] && grep -q "End time reached on the interface level 3 of 5" stderr &&
+   grep -q '"status": "failed"' out/summary.json; then
+  echo "ok   [nested iteration cut short]: $(cat stderr)"
+else
+  echo "FAIL [nested iteration cut short]: exit $rc, $(cat stderr)"; fail=1
+fi
+
 # Input that used to crash, hang or write: each a one-line error, exit 2,
 # nothing written.
 printf 'include self.prm\n' >self.prm
@@ -211,10 +224,11 @@ fi
 # SIGTERM and SIGINT stop a run between steps: the outputs are written,
 # summary.json says "interrupted", the exit code is 128 + the signal. A run
 # that lasts more than 5 s prints progress lines between its outputs, unless
-# --quiet.
+# --quiet. (The static bridge at eps = 2 µm takes about 20 s.)
 for sig in TERM INT; do
   rm -rf out
   "$exe" --output out $([ $sig = INT ] && echo --quiet) \
+    --set "Phase field/Interface width=2" \
     "$src/prm/verification/static_bridge.prm" >stdout 2>stderr &
   pid=$!
   sleep 7

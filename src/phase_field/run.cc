@@ -111,8 +111,10 @@ namespace livebridge
         choose_max_level(ch, settings, pf);
         // nested iteration: levels of the interface still below Max level
         unsigned int coarse_levels =
-          std::min(pf.coarse_levels_first,
-                   settings.max_level - settings.min_level);
+          settings.max_level > settings.min_level
+            ? std::min(pf.coarse_levels_first,
+                       settings.max_level - settings.min_level)
+            : 0;
         ch.set_max_level(settings.max_level - coarse_levels);
 
         // A resume reads the loop's state and the core's first, the state
@@ -341,6 +343,15 @@ namespace livebridge
                 }
               break;
             }
+
+        // End time before the nested iteration reached Max level: the
+        // state is a coarse-level one, not the run's answer
+        if (failure.empty() && !interrupted && coarse_levels > 0 &&
+            t >= t_end * (1 - 1e-12))
+          failure = "Time/End time reached on the interface level " +
+                    std::to_string(settings.max_level - coarse_levels) +
+                    " of " + std::to_string(settings.max_level) +
+                    " (Mesh/Coarse levels first): raise Time/End time";
 
         // a run that reached its end keeps its last state, so that
         // --resume with a later Time/End time extends it
