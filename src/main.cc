@@ -22,6 +22,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -286,9 +287,29 @@ namespace
   };
 } // namespace
 
+namespace
+{
+  /**
+   * A process started without an MPI launcher is a single rank with no
+   * peers to talk to. Open MPI then still probes its network transports
+   * (UCX) in MPI_Init, about 0.2 s of every start; its ob1 layer skips
+   * that. The environment's own choice (OMPI_MCA_pml) is kept.
+   */
+  void
+  skip_network_probe_for_singletons()
+  {
+    for (const char *launched :
+         {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
+      if (std::getenv(launched) != nullptr)
+        return;
+    setenv("OMPI_MCA_pml", "ob1", /*overwrite=*/0);
+  }
+} // namespace
+
 int
 main(int argc, char **argv)
 {
+  skip_network_probe_for_singletons();
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   const FailureCommunicator                failure;
   const bool                               root =

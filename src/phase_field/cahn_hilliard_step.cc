@@ -413,6 +413,22 @@ namespace livebridge
     }
 
     template <int dim>
+    bool
+    CahnHilliard<dim>::solve_with_stored_factors(Vector &update)
+    {
+      if (block_preconditioner || !direct_solver_cache)
+        return false;
+      DirectSolverCache &cache = *direct_solver_cache;
+      if (!cache.valid || !cache.factored ||
+          cache.matrix != &system_matrix.trilinos_matrix())
+        return false;
+      update = 0;
+      cache.vmult(update, system_rhs);
+      constraints.distribute(update);
+      return true;
+    }
+
+    template <int dim>
     unsigned int
     CahnHilliard<dim>::solve_linear(Vector &update)
     {
@@ -583,8 +599,17 @@ namespace livebridge
       update_block_preconditioner(dt);
       const double scale = settings.energy->phase_scale();
       // owned DoFs of phi, for the update norm
-      const std::vector<bool> &is_phi  = owned_dof_is_phi;
-      double                   last_du = 0;
+      const std::vector<bool> &is_phi         = owned_dof_is_phi;
+      const auto               max_phi_update = [&](const Vector &update) {
+        // update is not ghosted: its k-th local entry is the k-th owned DoF
+        const double *local = update.trilinos_vector()[0];
+        double        m     = 0;
+        for (unsigned int k = 0; k < is_phi.size(); ++k)
+          if (is_phi[k])
+            m = std::max(m, std::abs(local[k]));
+        return Utilities::MPI::max(m, mpi_communicator);
+      };
+      double last_du = 0;
       for (unsigned int it = 0; it < settings.max_newton; ++it)
         {
           Timer timer;
@@ -593,6 +618,31 @@ namespace livebridge
           info.residual = system_rhs.l2_norm();
           du            = 0;
           timer.restart();
+          // Simplified-Newton acceptance: once Newton is in its local regime
+          // (last update below 1 % of the wells' distance), the update with
+          // the factors in place costs a triangular solve. If that update
+          // already meets the tolerance, the step has converged without a
+          // new factorisation. With the piecewise quadratic obstacle
+          // energies a Newton step is exact once the active set has settled,
+          // so this test accepts at round-off.
+          if (settings.simplified_newton_test && it > 0 &&
+              last_du < 1e-2 * scale && solve_with_stored_factors(du))
+            {
+              info.solve_seconds += timer.wall_time();
+              ++info.linear_iterations;
+              const double max_du = max_phi_update(du);
+              if (max_du <= settings.newton_tolerance * scale)
+                {
+                  u.add(1.0, du);
+                  solution = u;
+                  ++info.newton_iterations;
+                  ++info.simplified_updates;
+                  info.converged = true;
+                  break;
+                }
+              du = 0;
+              timer.restart();
+            }
           try
             {
               info.linear_iterations += solve_linear(du);
@@ -607,14 +657,8 @@ namespace livebridge
           u.add(1.0, du);
           solution = u;
           ++info.newton_iterations;
-          // du is not ghosted: its k-th local entry is the k-th owned DoF
-          const double *du_local = du.trilinos_vector()[0];
-          double        max_du   = 0;
-          for (unsigned int k = 0; k < is_phi.size(); ++k)
-            if (is_phi[k])
-              max_du = std::max(max_du, std::abs(du_local[k]));
-          max_du  = Utilities::MPI::max(max_du, mpi_communicator);
-          last_du = max_du;
+          const double max_du = max_phi_update(du);
+          last_du             = max_du;
           if (!std::isfinite(max_du) || max_du > 10 * scale)
             {
               info.failure = "Newton diverged (update of phi " +

@@ -138,6 +138,23 @@ namespace livebridge
         "With Scheme = ida each Jacobian IDA sets up is factorised once and "
         "its solves are direct, either way.",
         Patterns::Bool());
+      prm.add_parameter(
+        "Simplified Newton test",
+        simplified_newton_test,
+        "[-] true: from the second Newton iteration of a step on, once the "
+        "last update is below 1 % of the wells' distance, the update is "
+        "first computed with the LU factors already in place (one "
+        "triangular solve); if it meets Newton tolerance it is applied and "
+        "the step has converged without a new factorisation. The obstacle "
+        "energies are piecewise quadratic, so once the active set has "
+        "settled this update is at round-off and the confirming "
+        "factorisation is saved (the static scenes: 17 % of the wall time, "
+        "docs/speed_accuracy.md). false: every update is computed with the "
+        "current Jacobian. The accepted state differs from the full Newton "
+        "one by much less than the tolerance, but a different step path "
+        "moves a pinch-off at the 1e-5 level. Direct solvers only (ignored "
+        "with amg and ida).",
+        Patterns::Bool());
 
       prm.enter_subsection("Time stepping");
       prm.add_parameter(

@@ -60,14 +60,15 @@ namespace livebridge
       s.mobility.constant = pf.mobility == 0 ? permeability : pf.mobility;
       if (tissue && pf.korteweg_mobility)
         s.mobility.tissue = permeability;
-      s.degree                = pf.degree;
-      s.scheme                = pf.scheme;
-      s.contact_line_mobility = pf.contact_line_mobility;
-      s.linear_solver         = pf.linear_solver;
-      s.reuse_factorisation   = pf.reuse_factorisation;
-      s.newton_tolerance      = pf.newton_tolerance;
-      s.max_newton            = pf.max_newton;
-      s.mesh_file             = resolved_mesh_file(parameters);
+      s.degree                 = pf.degree;
+      s.scheme                 = pf.scheme;
+      s.contact_line_mobility  = pf.contact_line_mobility;
+      s.linear_solver          = pf.linear_solver;
+      s.reuse_factorisation    = pf.reuse_factorisation;
+      s.simplified_newton_test = pf.simplified_newton_test;
+      s.newton_tolerance       = pf.newton_tolerance;
+      s.max_newton             = pf.max_newton;
+      s.mesh_file              = resolved_mesh_file(parameters);
       return s;
     }
 
@@ -93,7 +94,7 @@ namespace livebridge
       }
 
       /** Identifies the layout of state.bin in a checkpoint slot. */
-      const std::string checkpoint_format = "livebridge phase field 3";
+      const std::string checkpoint_format = "livebridge phase field 4";
 
       template <int dim>
       Outcome
@@ -381,6 +382,7 @@ namespace livebridge
         out.max_energy_increase           = st.max_energy_increase;
         out.newton_iterations             = st.newton_iterations;
         out.linear_iterations             = st.linear_iterations;
+        out.simplified_updates            = st.simplified_updates;
         out.rejected_steps                = st.rejected();
         out.remeshes                      = st.remeshes;
         out.final_time                    = t;

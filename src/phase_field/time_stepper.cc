@@ -159,6 +159,7 @@ namespace livebridge
           const StepInfo info = ch.step(dt, scheme);
           stats.newton_iterations += info.newton_iterations;
           stats.linear_iterations += info.linear_iterations;
+          stats.simplified_updates += info.simplified_updates;
           stats.assembly_seconds += info.assembly_seconds;
           stats.solve_seconds += info.solve_seconds;
           if (!info.converged)

@@ -166,3 +166,38 @@ TEST(PhaseFieldBridge, NestedIterationSettlesAtTheSameEquilibrium)
   EXPECT_LT(std::abs(nested.final_volume - nested.initial_volume),
             1e-10 * nested.initial_volume);
 }
+
+TEST(PhaseFieldBridge, SimplifiedNewtonTestKeepsTheEquilibrium)
+{
+  // The scene sets the test; with it off every update is a full Newton
+  // update. The obstacle's Newton is exact once its active set has settled,
+  // so the accepted updates are at round-off: the same steps, the same
+  // Newton iterations and the same equilibrium, with triangular solves in
+  // place of the confirming factorisations.
+  const std::vector<std::string> sets      = {"Phase field/Interface width=8",
+                                              "Output/Interval=1e5"};
+  auto                           full_sets = sets;
+  full_sets.push_back("Phase field/Simplified Newton test=false");
+  const auto simplified =
+    pf_test::run_scene("static_bridge.prm", sets, "simplified_newton");
+  const auto full =
+    pf_test::run_scene("static_bridge.prm", full_sets, "full_newton");
+  const auto &a = full.final_shape, &b = simplified.final_shape;
+  ASSERT_TRUE(a.R1 && a.r_contact_bottom && b.R1 && b.r_contact_bottom);
+  std::cout << "full: R1 " << *a.R1 << " steps " << full.result.steps
+            << " Newton " << full.newton_iterations << " solves "
+            << full.linear_iterations << " | simplified: R1 " << *b.R1
+            << " steps " << simplified.result.steps << " Newton "
+            << simplified.newton_iterations << " solves "
+            << simplified.linear_iterations << " accepted with the stored "
+            << "factors " << simplified.simplified_updates << std::endl;
+  EXPECT_EQ(simplified.result.steps, full.result.steps);
+  EXPECT_EQ(simplified.newton_iterations, full.newton_iterations);
+  EXPECT_GT(simplified.linear_iterations, full.linear_iterations);
+  EXPECT_EQ(full.simplified_updates, 0u);
+  EXPECT_GT(simplified.simplified_updates, 0u);
+  EXPECT_NEAR(*b.R1 / *a.R1, 1.0, 1e-9);
+  EXPECT_NEAR(*b.r_contact_bottom / *a.r_contact_bottom, 1.0, 1e-9);
+  EXPECT_LT(std::abs(simplified.final_volume - simplified.initial_volume),
+            1e-10 * simplified.initial_volume);
+}

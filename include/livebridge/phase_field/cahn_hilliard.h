@@ -72,9 +72,12 @@ namespace livebridge
       std::string linear_solver = "direct";
       /** Keep the LU factors of an earlier Jacobian and solve by GMRES
        *  preconditioned with them; refactorise when GMRES slows down. */
-      bool         reuse_factorisation = true;
-      double       newton_tolerance    = 1e-9;
-      unsigned int max_newton          = 12;
+      bool reuse_factorisation = true;
+      /** Test a Newton update with the LU factors already in place before
+       *  factorising the new Jacobian (simplified-Newton acceptance). */
+      bool         simplified_newton_test = false;
+      double       newton_tolerance       = 1e-9;
+      unsigned int max_newton             = 12;
     };
 
     /** Result of one attempted time step. */
@@ -83,7 +86,10 @@ namespace livebridge
       bool         converged         = false;
       unsigned int newton_iterations = 0;
       unsigned int linear_iterations = 0;
-      double       residual          = 0;
+      /** Newton updates accepted with the stored factors (the simplified
+       *  Newton test): factorisations saved. */
+      unsigned int simplified_updates = 0;
+      double       residual           = 0;
       /** Why Newton stopped without converging (empty if it converged). */
       std::string failure;
       /** Wall time [s] spent in assembly and in the linear solves. */
@@ -387,6 +393,10 @@ namespace livebridge
       /** Returns the number of linear iterations (1 for a direct solve). */
       unsigned int
       solve_linear(Vector &update);
+      /** @p update = the stored LU factors (of an earlier Jacobian on this
+       *  mesh) applied to system_rhs; false if there are none. */
+      bool
+      solve_with_stored_factors(Vector &update);
       /** Mark cells for refinement (interface band) and coarsening. */
       bool
       mark_cells();

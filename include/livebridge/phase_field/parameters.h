@@ -46,6 +46,8 @@ namespace livebridge
       std::string linear_solver = "direct";
       /** GMRES preconditioned by the LU factors of an earlier Jacobian. */
       bool reuse_factorisation = true;
+      /** Accept a Newton update computed with the factors in place. */
+      bool simplified_newton_test = false;
 
       // --- Mechanics (contact-line friction) ---
       /** Contact-line mobility Gamma_w [1/(h mN/m)]; 0: static wetting. */

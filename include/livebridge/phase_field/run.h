@@ -29,6 +29,8 @@ namespace livebridge
       double             max_energy_increase = -1e300;
       double             initial_energy = 0, final_energy = 0;
       unsigned long long newton_iterations = 0, linear_iterations = 0;
+      /** Newton updates accepted by the simplified Newton test. */
+      unsigned long long simplified_updates = 0;
       unsigned int       rejected_steps = 0, remeshes = 0;
       double             final_time = 0, wall_seconds = 0;
       unsigned int       n_dofs = 0, n_cells = 0, max_level = 0;

@@ -75,7 +75,7 @@ namespace livebridge
     struct StepStatistics
     {
       unsigned long long steps = 0, newton_iterations = 0,
-                         linear_iterations = 0;
+                         linear_iterations = 0, simplified_updates = 0;
       long long    rejected_newton = 0, rejected_error = 0, rejected_energy = 0;
       unsigned int remeshes         = 0;
       double       assembly_seconds = 0, solve_seconds = 0;
@@ -91,9 +91,9 @@ namespace livebridge
       void
       serialize(Archive &ar, const unsigned int)
       {
-        ar &steps &newton_iterations &linear_iterations &rejected_newton
-          &rejected_error &rejected_energy &remeshes &assembly_seconds
-            &solve_seconds &max_energy_increase;
+        ar &steps &newton_iterations &linear_iterations &simplified_updates
+          &rejected_newton &rejected_error &rejected_energy &remeshes
+            &assembly_seconds &solve_seconds &max_energy_increase;
       }
     };
 
