@@ -224,29 +224,41 @@ fi
 # SIGTERM and SIGINT stop a run between steps: the outputs are written,
 # summary.json says "interrupted", the exit code is 128 + the signal. A run
 # that lasts more than 5 s prints progress lines between its outputs, unless
-# --quiet. (The static bridge at eps = 2 µm takes about 20 s.)
+# --quiet. The static bridge at eps = 1 µm runs for well over a minute; the
+# signal is sent once the run is under way (TERM: after its first progress
+# line, INT: after 3 s), so the test does not depend on the machine's speed.
 for sig in TERM INT; do
   rm -rf out
   "$exe" --output out $([ $sig = INT ] && echo --quiet) \
-    --set "Phase field/Interface width=2" \
+    --set "Phase field/Interface width=1" \
     "$src/prm/verification/static_bridge.prm" >stdout 2>stderr &
   pid=$!
-  sleep 7
-  kill -s $sig $pid
+  if [ $sig = TERM ]; then
+    for _ in $(seq 600); do
+      grep -q "^progress: t = " stdout && break
+      kill -0 $pid 2>/dev/null || break
+      sleep 0.1
+    done
+  else
+    sleep 3
+  fi
+  running=$(kill -0 $pid 2>/dev/null && echo yes || echo no)
+  kill -s $sig $pid 2>/dev/null
   wait $pid
   rc=$?
   want=$([ $sig = TERM ] && echo 143 || echo 130)
   progress=$(grep -c "^progress: t = " stdout)
   if [ $sig = TERM ]; then progress_ok=$([ "$progress" -ge 1 ] && echo yes)
   else progress_ok=$([ "$progress" -eq 0 ] && echo yes); fi
-  if [ "$rc" -eq "$want" ] && grep -q "interrupted by SIG$sig at t = " stderr &&
+  if [ "$running" = yes ] && [ "$rc" -eq "$want" ] &&
+     grep -q "interrupted by SIG$sig at t = " stderr &&
      [ "$(wc -l <stderr)" -eq 1 ] &&
      grep -q '"status": "interrupted"' out/summary.json &&
      grep -q "\"failure_reason\": \"interrupted by SIG$sig" out/summary.json &&
      [ -s out/solver_statistics.json ] && [ "$progress_ok" = yes ]; then
     echo "ok   [SIG$sig: outputs written, exit $rc, $progress progress lines]: $(cat stderr)"
   else
-    echo "FAIL [SIG$sig]: exit $rc (want $want), $progress progress lines, $(cat stderr)"; fail=1
+    echo "FAIL [SIG$sig]: still running when signalled: $running, exit $rc (want $want), $progress progress lines, $(cat stderr)"; fail=1
   fi
 done
 
