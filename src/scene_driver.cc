@@ -123,8 +123,11 @@ namespace livebridge
     s.add("dimension",
           parameters.model.level == "phasefield" ? (long long)g.dimension
                                                  : 0LL);
+    // 3D ignores Geometry/Coordinates: its mesh is Cartesian
     s.add("coordinates",
-          parameters.model.level == "phasefield" ? g.coordinates : "reduced");
+          parameters.model.level != "phasefield" ? "reduced"
+          : g.dimension == 3                     ? "cartesian"
+                                                 : g.coordinates);
     s.add("R0_um", g.aggregate_radius);
     s.add("C", g.effective_compression_ratio());
     s.add("b_um", g.plate_gap());
