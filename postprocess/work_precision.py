@@ -232,6 +232,22 @@ def eps(value, *extra):
     return ["Phase field/Interface width=%g" % value] + list(extra)
 
 
+#: A living scene in 3D on a coarse mesh of the full cylinder, with MUMPS.
+#: "Cells per interface = 2" puts 2 cells across 2 eps along the shortest
+#: cell edge, the vertical one: the cylinder's cells are flat, and the band
+#: cells' radial edges are 17-37 µm, 0.4-1.4 cells across 2 eps (measured on
+#: the VTU files; docs/speed_accuracy.md). The coarse profile relaxes
+#: after every mesh transfer, and the step controller follows that
+#: relaxation (cylinder_limit at its Tolerance 1e-3: steps of 1e-3 h, 2e5 s
+#: projected), so 3D adapts the mesh every 25 steps, accepts the steps after
+#: it untested and steps at a Tolerance of at least 1e-2. In 2D the three
+#: together change k of cylinder_limit by 0.3 % at eps = 12 µm.
+THREE_D_COARSE = ["Geometry/Dimension=3", "Mesh/Cells per interface=2",
+                  "Phase field/Linear solver=mumps",
+                  "Mesh/Refinement interval=25",
+                  "Phase field/Time stepping/Test steps after remeshing=false"]
+
+
 #: The living-bridge scenes of prm/ at every model level. Each observable is
 #: (summary key, converged value, its error bar, where it comes from, the
 #: scene's accuracy target as a relative error); the
@@ -255,6 +271,9 @@ LIVING = {
             "phasefield 2D obstacle Q1, 4 cells/2eps": [
                 ("eps 4", eps(4)), ("eps 3", eps(3)),
                 ("eps 2 (shipped)", eps(2))],
+            "phasefield 3D obstacle Q1, coarse": [
+                ("eps 8", THREE_D_COARSE + eps(8) + [
+                    "Phase field/Time stepping/Tolerance=1e-2"])],
         }),
     "bridge": dict(
         prm="prm/bridge.prm", np=1, common=[],
@@ -266,6 +285,8 @@ LIVING = {
             "phasefield 2D quartic Q1, 4 cells/2eps": [
                 ("eps 8", eps(8)), ("eps 6", eps(6)),
                 ("eps 4 (shipped)", eps(4)), ("eps 2", eps(2))],
+            "phasefield 3D quartic Q1, coarse": [
+                ("eps 12", THREE_D_COARSE + eps(12))],
         }),
     "cylinder_limit": dict(
         prm="prm/cylinder_limit.prm", np=1, common=[],
@@ -277,6 +298,9 @@ LIVING = {
             "phasefield 2D quartic Q1, 4 cells/2eps": [
                 ("eps 8", eps(8)), ("eps 6 (shipped)", eps(6)),
                 ("eps 4", eps(4)), ("eps 2", eps(2))],
+            "phasefield 3D quartic Q1, coarse": [
+                ("eps 12", THREE_D_COARSE + eps(12) + [
+                    "Phase field/Time stepping/Tolerance=1e-2"])],
         }),
     "forced_rupture": dict(
         prm="prm/forced_rupture.prm", np=1, common=[],

@@ -118,8 +118,10 @@ namespace livebridge
         "Linear solver",
         linear_solver,
         "Linear solver of the Newton steps: 'direct' (Trilinos Amesos KLU, "
-        "gathers the matrix on rank 0; fastest for 2D) or 'mumps' (Amesos "
-        "MUMPS, distributed factorisation, no row/column scaling) or 'amg' "
+        "gathers the matrix on rank 0; fastest for 2D, but its fill-in in "
+        "3D makes one factorisation take minutes from about 1.6e4 Q1 "
+        "cells) or 'mumps' (Amesos MUMPS, distributed factorisation, no "
+        "row/column scaling; the direct solver for 3D) or 'amg' "
         "(GMRES, relative "
         "reduction 1e-8, with a block preconditioner of scalar Trilinos ML "
         "V-cycles on the mass and a factorised Schur complement; memory and "
@@ -301,8 +303,12 @@ namespace livebridge
       prm.add_parameter("Cells per interface",
                         cells_per_interface,
                         "[-] Cells across 2 eps wanted at the interface "
-                        "(automatic Max level). 4 resolves the profile; "
-                        "2-3 are coarse variants. Range 1-100.",
+                        "(automatic Max level), counted along the shortest "
+                        "cell edge of the mesh. 4 resolves the profile; "
+                        "2-3 are coarse variants. The 3D cylinder's cells "
+                        "are flat (horizontal edges 2-7 times the vertical "
+                        "one), so in 3D the interface gets that many cells "
+                        "across it only vertically. Range 1-100.",
                         Patterns::Double(1.0, 100.0));
       prm.add_parameter("Refinement interval",
                         refinement_interval,
