@@ -348,10 +348,26 @@ namespace livebridge
             const bool   in_band =
               band > settings.refinement_threshold || (lo < half && hi > half);
             const unsigned int level = cell->level();
-            const unsigned int target =
-              settings.max_level + (in_band && near_plate(cell)
-                                      ? settings.plate_refinement_levels
-                                      : 0);
+            const unsigned int plate_levels =
+              in_band && near_plate(cell) ? settings.plate_refinement_levels
+                                          : 0;
+            const unsigned int cap    = settings.max_level + plate_levels;
+            unsigned int       target = cap;
+            if (in_band && settings.interface_cell_size > 0)
+              {
+                // the level at which this cell's longest edge fits
+                double longest = 0;
+                for (const unsigned int l : cell->line_indices())
+                  longest = std::max(longest, cell->line(l)->diameter());
+                const double fit = settings.interface_cell_size /
+                                   double(1u << plate_levels) * (1 + 1e-9);
+                target = level;
+                for (double h = longest; h > fit; h /= 2)
+                  ++target;
+                for (double h = longest; 2 * h <= fit && target > 0; h *= 2)
+                  --target;
+                target = std::min(std::max(target, settings.min_level), cap);
+              }
             if (in_band && level < target)
               {
                 cell->set_refine_flag();
@@ -471,6 +487,18 @@ namespace livebridge
         if (cell->is_locally_owned())
           h = std::min(h, cell->minimum_vertex_distance());
       return Utilities::MPI::min(h, mpi_communicator);
+    }
+
+    template <int dim>
+    double
+    CahnHilliard<dim>::max_cell_edge() const
+    {
+      double h = 0;
+      for (const auto &cell : triangulation.active_cell_iterators())
+        if (cell->is_locally_owned())
+          for (const unsigned int l : cell->line_indices())
+            h = std::max(h, cell->line(l)->diameter());
+      return Utilities::MPI::max(h, mpi_communicator);
     }
 
     template <int dim>

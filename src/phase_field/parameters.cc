@@ -303,13 +303,24 @@ namespace livebridge
       prm.add_parameter("Cells per interface",
                         cells_per_interface,
                         "[-] Cells across 2 eps wanted at the interface "
-                        "(automatic Max level), counted along the shortest "
-                        "cell edge of the mesh. 4 resolves the profile; "
-                        "2-3 are coarse variants. The 3D cylinder's cells "
-                        "are flat (horizontal edges 2-7 times the vertical "
-                        "one), so in 3D the interface gets that many cells "
-                        "across it only vertically. Range 1-100.",
+                        "(automatic Max level), counted as 'Count interface "
+                        "cells along' says. 4 resolves the profile; 2-3 are "
+                        "coarse variants. Range 1-100.",
                         Patterns::Double(1.0, 100.0));
+      prm.add_parameter(
+        "Count interface cells along",
+        interface_cells_by,
+        "'shortest edge': every interface cell is refined to one level, the "
+        "one that puts 'Cells per interface' cells across 2 eps along the "
+        "shortest cell edge of the mesh (right for the about square cells of "
+        "the 2D slab). 'longest edge': each interface cell is refined until "
+        "its own longest edge does, up to the level at which the mesh's "
+        "longest edge would (Max level, if set, caps it instead). The 3D "
+        "cylinder's cells are flat (horizontal edges 2-9 times the vertical "
+        "one), so in 3D 'shortest edge' resolves the interface only "
+        "vertically; 'longest edge' resolves it in every direction, at 4-16 "
+        "times the interface cells.",
+        Patterns::Selection("shortest edge|longest edge"));
       prm.add_parameter("Refinement interval",
                         refinement_interval,
                         "[-] Accepted time steps between mesh adaptations "

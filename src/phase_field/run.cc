@@ -52,7 +52,10 @@ namespace livebridge
       // the obstacle profile ends at pi eps/2 from phi = 1/2, the quartic's
       // band at about 2.3 eps: 3 eps covers the foot of either
       s.plate_refinement_distance = 3 * s.energy->interface_width();
-      const bool   tissue         = pf.free_energy != "double well";
+      if (pf.interface_cells_by == "longest edge")
+        s.interface_cell_size =
+          2 * s.energy->interface_width() / pf.cells_per_interface;
+      const bool   tissue = pf.free_energy != "double well";
       const double permeability =
         parameters.flow.effective_permeability(parameters.mechanics);
       // combinations of parameters this level cannot honour
@@ -74,7 +77,9 @@ namespace livebridge
 
     namespace
     {
-      /** The smallest level with Cells per interface cells across 2 eps. */
+      /** The smallest level with Cells per interface cells across 2 eps
+       *  (along the mesh's shortest edge, or its longest as the cap of the
+       *  per-cell refinement). */
       template <int dim>
       void
       choose_max_level(CahnHilliard<dim>          &ch,
@@ -83,9 +88,10 @@ namespace livebridge
       {
         if (settings.max_level != 0)
           return;
-        const double h = ch.min_cell_size();
         const double want =
           2 * settings.energy->interface_width() / pf.cells_per_interface;
+        const double h = settings.interface_cell_size > 0 ? ch.max_cell_edge()
+                                                          : ch.min_cell_size();
         unsigned int l = settings.min_level;
         for (double hl = h; hl > want * (1 + 1e-12); hl /= 2)
           ++l;

@@ -159,3 +159,112 @@ TEST(PhaseFieldMesh, PlateRefinementRefinesOnlyTheContactLines)
   EXPECT_EQ(finest_elsewhere, s.max_level);
   EXPECT_GT(n_finest, 0u);
 }
+
+namespace
+{
+  /** A ball of radius R about the origin with the quartic's profile (3D). */
+  class Ball3D : public dealii::Function<3>
+  {
+  public:
+    Ball3D(const double R, const double eps)
+        : R(R)
+        , eps(eps)
+    {
+    }
+    double
+    value(const dealii::Point<3> &p, unsigned int = 0) const override
+    {
+      return 0.5 * (1 - std::tanh((p.norm() - R) / eps));
+    }
+
+  private:
+    const double R, eps;
+  };
+
+  /** The longest edges of the cells that phi = 1/2 crosses: (largest,
+   *  number above @p size). */
+  std::pair<double, unsigned int>
+  interface_cell_edges(const livebridge::phase_field::CahnHilliard<3> &ch,
+                       const double                                    R,
+                       const double                                    size)
+  {
+    double       largest = 0;
+    unsigned int above   = 0;
+    for (const auto &cell : ch.get_triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          double inner = 1e300, outer = 0, longest = 0;
+          for (const unsigned int v : cell->vertex_indices())
+            {
+              inner = std::min(inner, cell->vertex(v).norm());
+              outer = std::max(outer, cell->vertex(v).norm());
+            }
+          if (!(inner < R && outer > R))
+            continue;
+          for (const unsigned int l : cell->line_indices())
+            longest = std::max(longest, cell->line(l)->diameter());
+          largest = std::max(largest, longest);
+          above += longest > size * (1 + 1e-9);
+        }
+    return {dealii::Utilities::MPI::max(largest, MPI_COMM_WORLD),
+            dealii::Utilities::MPI::sum(above, MPI_COMM_WORLD)};
+  }
+} // namespace
+
+TEST(PhaseFieldMesh, LongestEdgeResolvesTheInterfaceOfTheFlat3DCells)
+{
+  // the 3D cylinder of the static bridge (radius 250 um, gap 140 um, two
+  // coarse layers, a ball of radius 100 um): its cells are flat, so refining
+  // the interface to the level whose shortest (vertical) edge holds 2 cells per
+  // 2 eps leaves cells across the ball's side that are wider than that;
+  // counting along each cell's longest edge refines those further, and no
+  // further than they need
+  const double eps = 12, size = 12; // 2 cells per 2 eps
+  const double R     = 100;
+  const auto   build = [&](const std::string &count) {
+    livebridge::SceneParameters p;
+    p.read(std::string(LIVEBRIDGE_SOURCE_DIR) +
+             "/prm/verification/static_bridge.prm",
+           {"Geometry/Dimension=3",
+            "Mesh/Min level=1",
+            "Mesh/Cells per interface=2",
+            "Phase field/Interface width=12",
+            "Mesh/Count interface cells along=" + count});
+    auto s = livebridge::phase_field::make_settings(p);
+    EXPECT_NEAR(s.energy->interface_width(), eps, 1e-12);
+    EXPECT_NEAR(s.interface_cell_size,
+                count == "longest edge" ? size : 0,
+                1e-12);
+    return s;
+  };
+  // shortest edge: the level whose vertical edge (70 um / 2^l) is <= 12 um
+  auto flat      = build("shortest edge");
+  flat.max_level = 3; // 8.75 um vertically
+  livebridge::phase_field::CahnHilliard<3> by_level(MPI_COMM_WORLD, flat);
+  by_level.make_mesh();
+  EXPECT_NEAR(by_level.min_cell_size(), 35, 1e-9); // level 1, vertical
+  by_level.set_initial_condition(Ball3D(R, eps));
+  const auto [flat_largest, flat_above] =
+    interface_cell_edges(by_level, R, size);
+  std::cout << "shortest edge: cells " << by_level.n_cells()
+            << ", longest interface edge " << flat_largest << " um, "
+            << flat_above << " interface cells wider than " << size << " um"
+            << std::endl;
+  EXPECT_GT(flat_largest, 1.4 * size);
+  EXPECT_GT(flat_above, 0u);
+
+  // longest edge, capped at 6 levels: every interface cell fits
+  auto per_cell      = build("longest edge");
+  per_cell.max_level = 6;
+  livebridge::phase_field::CahnHilliard<3> by_edge(MPI_COMM_WORLD, per_cell);
+  by_edge.make_mesh();
+  by_edge.set_initial_condition(Ball3D(R, eps));
+  const auto [largest, above] = interface_cell_edges(by_edge, R, size);
+  std::cout << "longest edge: cells " << by_edge.n_cells()
+            << ", longest interface edge " << largest << " um" << std::endl;
+  EXPECT_EQ(above, 0u);
+  EXPECT_LE(largest, size * (1 + 1e-9));
+  // and no finer than needed: some interface cell is wider than size / 2
+  EXPECT_GT(largest, 0.5 * size);
+  EXPECT_GT(by_edge.n_cells(), by_level.n_cells());
+}

@@ -57,6 +57,10 @@ namespace livebridge
        *  refined to max_level + plate_refinement_levels (contact lines). */
       unsigned int plate_refinement_levels   = 0;
       double       plate_refinement_distance = 0;
+      /** > 0: each interface cell is refined until its longest edge is at
+       *  most this [µm] (halved per plate level near a plate), max_level
+       *  capping it; 0: every interface cell goes to max_level. */
+      double interface_cell_size = 0;
       /** The free energy (bulk, gradient and plate terms). */
       std::shared_ptr<const FreeEnergy> energy =
         std::make_shared<GenericDoubleWell>(1, 1, 0, 1);
@@ -299,6 +303,9 @@ namespace livebridge
       /** Smallest vertex distance of the active cells (global). */
       double
       min_cell_size() const;
+      /** Longest edge of the active cells (global). */
+      double
+      max_cell_edge() const;
       const Vector &
       current_solution() const
       {

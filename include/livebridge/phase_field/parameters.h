@@ -64,6 +64,10 @@ namespace livebridge
       unsigned int max_level = 0;
       /** Cells wanted across 2 epsilon (automatic max level). */
       double cells_per_interface = 4.0;
+      /** "shortest edge": one Max level for the whole interface, from the
+       *  mesh's shortest edge; "longest edge": each interface cell by its
+       *  own longest edge. */
+      std::string interface_cells_by = "shortest edge";
       /** Steps between mesh adaptations; 0: never adapt. */
       unsigned int refinement_interval = 5;
       /** phi(1-phi) above which a cell is in the interface band. */
