@@ -318,8 +318,9 @@ namespace livebridge
         "longest edge would (Max level, if set, caps it instead). The 3D "
         "cylinder's cells are flat (horizontal edges 2-9 times the vertical "
         "one), so in 3D 'shortest edge' resolves the interface only "
-        "vertically; 'longest edge' resolves it in every direction, at 4-16 "
-        "times the interface cells.",
+        "vertically; 'longest edge' resolves it in every direction, at many "
+        "times the cells (21 times on the static bridge's cylinder at eps = "
+        "12 um, docs/speed_accuracy.md).",
         Patterns::Selection("shortest edge|longest edge"));
       prm.add_parameter("Refinement interval",
                         refinement_interval,
