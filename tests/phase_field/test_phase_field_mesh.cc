@@ -88,7 +88,8 @@ TEST(PhaseFieldMesh, GmshCylinder3D)
 namespace
 {
   /** A ball of radius R about the origin with the quartic's profile. */
-  class Ball : public dealii::Function<2>
+  template <int dim>
+  class Ball : public dealii::Function<dim>
   {
   public:
     Ball(const double R, const double eps)
@@ -97,7 +98,7 @@ namespace
     {
     }
     double
-    value(const dealii::Point<2> &p, unsigned int = 0) const override
+    value(const dealii::Point<dim> &p, unsigned int = 0) const override
     {
       return 0.5 * (1 - std::tanh((p.norm() - R) / eps));
     }
@@ -124,7 +125,7 @@ TEST(PhaseFieldMesh, PlateRefinementRefinesOnlyTheContactLines)
   const double eps = s.energy->interface_width(), b = s.plate_gap;
   ASSERT_EQ(s.plate_refinement_levels, 1u);
   EXPECT_NEAR(s.plate_refinement_distance, 3 * eps, 1e-12);
-  ch.set_initial_condition(Ball(100, eps));
+  ch.set_initial_condition(Ball<2>(100, eps));
   unsigned int finest_at_plates = 0, finest_elsewhere = 0, n_finest = 0;
   for (const auto &cell : ch.get_triangulation().active_cell_iterators())
     if (cell->is_locally_owned())
@@ -162,25 +163,6 @@ TEST(PhaseFieldMesh, PlateRefinementRefinesOnlyTheContactLines)
 
 namespace
 {
-  /** A ball of radius R about the origin with the quartic's profile (3D). */
-  class Ball3D : public dealii::Function<3>
-  {
-  public:
-    Ball3D(const double R, const double eps)
-        : R(R)
-        , eps(eps)
-    {
-    }
-    double
-    value(const dealii::Point<3> &p, unsigned int = 0) const override
-    {
-      return 0.5 * (1 - std::tanh((p.norm() - R) / eps));
-    }
-
-  private:
-    const double R, eps;
-  };
-
   /** The longest edges of the cells that phi = 1/2 crosses: (largest,
    *  number above @p size). */
   std::pair<double, unsigned int>
@@ -243,7 +225,7 @@ TEST(PhaseFieldMesh, LongestEdgeResolvesTheInterfaceOfTheFlat3DCells)
   livebridge::phase_field::CahnHilliard<3> by_level(MPI_COMM_WORLD, flat);
   by_level.make_mesh();
   EXPECT_NEAR(by_level.min_cell_size(), 35, 1e-9); // level 1, vertical
-  by_level.set_initial_condition(Ball3D(R, eps));
+  by_level.set_initial_condition(Ball<3>(R, eps));
   const auto [flat_largest, flat_above] =
     interface_cell_edges(by_level, R, size);
   std::cout << "shortest edge: cells " << by_level.n_cells()
@@ -258,7 +240,7 @@ TEST(PhaseFieldMesh, LongestEdgeResolvesTheInterfaceOfTheFlat3DCells)
   per_cell.max_level = 6;
   livebridge::phase_field::CahnHilliard<3> by_edge(MPI_COMM_WORLD, per_cell);
   by_edge.make_mesh();
-  by_edge.set_initial_condition(Ball3D(R, eps));
+  by_edge.set_initial_condition(Ball<3>(R, eps));
   const auto [largest, above] = interface_cell_edges(by_edge, R, size);
   std::cout << "longest edge: cells " << by_edge.n_cells()
             << ", longest interface edge " << largest << " um" << std::endl;
