@@ -20,6 +20,8 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
+#include <utility>
 
 namespace livebridge
 {
@@ -86,17 +88,66 @@ namespace livebridge
         relabel_rectangle(tria, s.axisymmetric);
       }
 
+      /** Shortest and longest edge of the active cells. */
+      std::pair<double, double>
+      edge_range(const Triangulation<2> &tria)
+      {
+        double lo = std::numeric_limits<double>::max(), hi = 0;
+        for (const auto &cell : tria.active_cell_iterators())
+          for (const unsigned int l : cell->line_indices())
+            {
+              lo = std::min(lo, cell->line(l)->diameter());
+              hi = std::max(hi, cell->line(l)->diameter());
+            }
+        return {lo, hi};
+      }
+
+      /** The cylinder r < R, |z| < b/2 as layers of a refined disk whose
+       *  edges are about the layer height (the geometric mean of its
+       *  shortest and longest edge within a factor sqrt 2 of it). */
+      void
+      make_cubic_cell_cylinder(Triangulation<3>           &tria,
+                               const CahnHilliardSettings &s)
+      {
+        const unsigned int nz = s.coarse_cells_across_gap;
+        const double       hz = s.plate_gap / nz;
+        Triangulation<2>   disk;
+        GridGenerator::hyper_ball_balanced(disk, Point<2>(), s.domain_radius);
+        for (;;)
+          {
+            const auto [lo, hi] = edge_range(disk);
+            // refining halves the geometric mean: stop where it is nearest
+            if (std::sqrt(lo * hi) < std::sqrt(2.0) * hz)
+              break;
+            disk.refine_global(1);
+          }
+        Triangulation<2> flat;
+        GridGenerator::flatten_triangulation(disk, flat);
+        std::vector<double> z(nz + 1);
+        for (unsigned int i = 0; i <= nz; ++i)
+          z[i] = -s.plate_gap / 2 + i * hz;
+        // the disk's boundary (id 0) becomes the wall, its bottom and top
+        // layers get ids 1 and 2, as GridGenerator's cylinder has them
+        GridGenerator::extrude_triangulation(flat, z, tria);
+      }
+
       void
       make_slab(parallel::distributed::Triangulation<3> &tria,
                 const CahnHilliardSettings              &s)
       {
-        // Cylinder along x, then rotated so that its axis is z.
-        GridGenerator::subdivided_cylinder(tria,
-                                           s.coarse_cells_across_gap,
-                                           s.domain_radius,
-                                           s.plate_gap / 2);
-        GridTools::transform(
-          [](const Point<3> &p) { return Point<3>(p[1], p[2], p[0]); }, tria);
+        if (s.cubic_cylinder_cells)
+          make_cubic_cell_cylinder(tria, s);
+        else
+          {
+            // Cylinder along x, then rotated so that its axis is z.
+            GridGenerator::subdivided_cylinder(tria,
+                                               s.coarse_cells_across_gap,
+                                               s.domain_radius,
+                                               s.plate_gap / 2);
+            GridTools::transform(
+              [](const Point<3> &p) { return Point<3>(p[1], p[2], p[0]); },
+              tria);
+          }
         tria.set_all_manifold_ids(numbers::flat_manifold_id);
         for (const auto &cell : tria.active_cell_iterators())
           for (const auto &face : cell->face_iterators())

@@ -288,6 +288,20 @@ namespace livebridge
                         "(even numbers put z = 0 on a mesh line); along r "
                         "the count makes the cells about square.",
                         Patterns::Integer(1, 64));
+      prm.add_parameter(
+        "Cylinder cells",
+        cylinder_cells,
+        "3D GridGenerator cylinder r < R, |z| < b/2 (Mesh/File empty). "
+        "'five-cell disk': GridGenerator's cylinder, five coarse cells per "
+        "layer, their horizontal edges 2-5 times the vertical one or more "
+        "(about R / (b / Coarse cells across gap)), so a level that resolves "
+        "the interface vertically leaves it coarse across the bridge's side. "
+        "'cubic cells': a disk refined until its edges are about h = b / "
+        "Coarse cells across gap (between h/2 and 2h), extruded in that many "
+        "layers: about pi R^2 / h^2 coarse cells per layer, so Min level 0 "
+        "suits it, and 'Count interface cells along = longest edge' costs "
+        "little more than 'shortest edge' on it.",
+        Patterns::Selection("five-cell disk|cubic cells"));
       prm.add_parameter("Min level",
                         min_level,
                         "[-] Refinement level of the coarsest cells, far "

@@ -42,6 +42,7 @@ namespace livebridge
       s.domain_radius           = g.domain_radius;
       s.mesh_file               = pf.mesh_file;
       s.coarse_cells_across_gap = pf.coarse_cells_across_gap;
+      s.cubic_cylinder_cells    = pf.cylinder_cells == "cubic cells";
       s.min_level               = pf.min_level;
       s.max_level               = pf.max_level;
       s.energy                  = create_free_energy(parameters);

@@ -203,15 +203,17 @@ TEST(PhaseFieldMesh, LongestEdgeResolvesTheInterfaceOfTheFlat3DCells)
   // further than they need
   const double eps = 12, size = 12; // 2 cells per 2 eps
   const double R     = 100;
-  const auto   build = [&](const std::string &count) {
+  const auto   build = [&](const std::string &count,
+                         const std::string &cells = "five-cell disk") {
     livebridge::SceneParameters p;
     p.read(std::string(LIVEBRIDGE_SOURCE_DIR) +
              "/prm/verification/static_bridge.prm",
            {"Geometry/Dimension=3",
-            "Mesh/Min level=1",
+            "Mesh/Min level=" + std::string(cells == "cubic cells" ? "0" : "1"),
             "Mesh/Cells per interface=2",
             "Phase field/Interface width=12",
-            "Mesh/Count interface cells along=" + count});
+            "Mesh/Count interface cells along=" + count,
+            "Mesh/Cylinder cells=" + cells});
     auto s = livebridge::phase_field::make_settings(p);
     EXPECT_NEAR(s.energy->interface_width(), eps, 1e-12);
     EXPECT_NEAR(s.interface_cell_size,
@@ -249,4 +251,122 @@ TEST(PhaseFieldMesh, LongestEdgeResolvesTheInterfaceOfTheFlat3DCells)
   // and no finer than needed: some interface cell is wider than size / 2
   EXPECT_GT(largest, 0.5 * size);
   EXPECT_GT(by_edge.n_cells(), by_level.n_cells());
+
+  // the about cubic coarse cells need only a fraction of those cells for
+  // the same resolution
+  auto cubic      = build("longest edge", "cubic cells");
+  cubic.max_level = 6;
+  livebridge::phase_field::CahnHilliard<3> by_cube(MPI_COMM_WORLD, cubic);
+  by_cube.make_mesh();
+  by_cube.set_initial_condition(Ball<3>(R, eps));
+  const auto [cube_largest, cube_above] =
+    interface_cell_edges(by_cube, R, size);
+  std::cout << "longest edge, cubic cells: cells " << by_cube.n_cells()
+            << ", longest interface edge " << cube_largest << " um"
+            << std::endl;
+  EXPECT_EQ(cube_above, 0u);
+  EXPECT_GT(cube_largest, 0.5 * size);
+  EXPECT_LT(by_cube.n_cells(), by_edge.n_cells() / 2);
+}
+
+namespace
+{
+  /** Longest over shortest edge of a cell. */
+  template <typename Cell>
+  double
+  aspect_ratio(const Cell &cell)
+  {
+    double lo = 1e300, hi = 0;
+    for (const unsigned int l : cell->line_indices())
+      {
+        lo = std::min(lo, cell->line(l)->diameter());
+        hi = std::max(hi, cell->line(l)->diameter());
+      }
+    return hi / lo;
+  }
+} // namespace
+
+TEST(PhaseFieldMesh, CubicCellCylinderIsTheCylinderInAboutCubicCells)
+{
+  // the static bridge's cylinder in 3D (R = 250 um, b = 140 um, two coarse
+  // layers of 70 um): every coarse cell of the extruded disk has edges within
+  // a factor 2 of each other, while GridGenerator's five-cell cylinder is
+  // flat; plates, wall and volume are those of the cylinder
+  const auto settings = [](const std::string &cells) {
+    livebridge::SceneParameters p;
+    p.read(std::string(LIVEBRIDGE_SOURCE_DIR) +
+             "/prm/verification/static_bridge.prm",
+           {"Geometry/Dimension=3",
+            "Mesh/Min level=0",
+            "Phase field/Interface width=12",
+            "Mesh/Cells per interface=2",
+            "Mesh/Cylinder cells=" + cells});
+    return livebridge::phase_field::make_settings(p);
+  };
+  const double R = 250, b = 140;
+  const auto   cubic = settings("cubic cells");
+  EXPECT_TRUE(cubic.cubic_cylinder_cells);
+  EXPECT_FALSE(settings("five-cell disk").cubic_cylinder_cells);
+
+  livebridge::phase_field::CahnHilliard<3> five(MPI_COMM_WORLD,
+                                                settings("five-cell disk"));
+  five.make_mesh();
+  double five_worst = 0;
+  for (const auto &cell : five.get_triangulation().active_cell_iterators())
+    five_worst = std::max(five_worst, aspect_ratio(cell));
+  EXPECT_GT(five_worst, 3.0);
+
+  livebridge::phase_field::CahnHilliard<3> ch(MPI_COMM_WORLD, cubic);
+  ch.make_mesh();
+  namespace boundary = livebridge::phase_field::boundary;
+  double       worst = 0, volume = 0;
+  unsigned int bottom = 0, top = 0, wall = 0;
+  for (const auto &cell : ch.get_triangulation().active_cell_iterators())
+    {
+      worst = std::max(worst, aspect_ratio(cell));
+      volume += cell->measure();
+      for (const auto &face : cell->face_iterators())
+        if (face->at_boundary())
+          {
+            const auto   c = face->center();
+            const double r = std::hypot(c[0], c[1]);
+            switch (face->boundary_id())
+              {
+                case boundary::bottom_plate:
+                  ++bottom;
+                  EXPECT_NEAR(c[2], -b / 2, 1e-9);
+                  break;
+                case boundary::top_plate:
+                  ++top;
+                  EXPECT_NEAR(c[2], b / 2, 1e-9);
+                  break;
+                case boundary::outer_wall:
+                  ++wall;
+                  for (const unsigned int v : face->vertex_indices())
+                    EXPECT_NEAR(std::hypot(face->vertex(v)[0],
+                                           face->vertex(v)[1]),
+                                R,
+                                1e-9 * R);
+                  EXPECT_GT(r, 0.95 * R);
+                  break;
+                default:
+                  ADD_FAILURE() << "boundary id " << face->boundary_id();
+              }
+          }
+    }
+  std::cout << "cubic cells: " << ch.n_cells() << " coarse cells, aspect "
+            << worst << " (five-cell disk " << five_worst << "), volume "
+            << volume / (M_PI * R * R * b) << " of pi R^2 b" << std::endl;
+  EXPECT_LE(worst, 2.0 + 1e-9);
+  EXPECT_GT(bottom, 0u);
+  EXPECT_EQ(bottom, top);
+  EXPECT_GT(wall, 0u);
+  // the coarse cells are straight-sided: the volume is that of the prism
+  // on the regular polygon of the disk's boundary edges (two layers, so two
+  // wall faces per edge), which is within 3 % of the cylinder's
+  const double n = wall / 2.0;
+  EXPECT_NEAR(volume / (0.5 * n * R * R * std::sin(2 * M_PI / n) * b),
+              1.0,
+              1e-12);
+  EXPECT_NEAR(volume / (M_PI * R * R * b), 1.0, 0.03);
 }

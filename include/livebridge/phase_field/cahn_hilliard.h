@@ -51,6 +51,10 @@ namespace livebridge
       double       domain_radius = 1.0;  ///< R: truncation radius
       std::string  mesh_file;            ///< empty: GridGenerator
       unsigned int coarse_cells_across_gap = 1;
+      /** 3D GridGenerator cylinder: false: GridGenerator::subdivided_cylinder
+       *  (five coarse cells per layer, flat); true: a refined disk extruded
+       *  in layers (about cubic coarse cells). */
+      bool         cubic_cylinder_cells = false;
       unsigned int min_level = 2, max_level = 4;
       double       refinement_threshold = 1e-3;
       /** Interface cells within plate_refinement_distance of a plate are

@@ -58,6 +58,8 @@ namespace livebridge
       std::string mesh_file = "";
       /** Coarse cells across the gap (GridGenerator slab). */
       unsigned int coarse_cells_across_gap = 1;
+      /** 3D coarse cylinder: "five-cell disk" or "cubic cells". */
+      std::string cylinder_cells = "five-cell disk";
       /** Minimum refinement level (far from the interface). */
       unsigned int min_level = 2;
       /** Maximum refinement level at the interface; 0: automatic. */
