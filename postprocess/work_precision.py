@@ -246,6 +246,12 @@ THREE_D_COARSE = ["Geometry/Dimension=3", "Mesh/Cells per interface=2",
                   "Phase field/Linear solver=mumps",
                   "Mesh/Refinement interval=25",
                   "Phase field/Time stepping/Test steps after remeshing=false"]
+#: The same on the cylinder built of about cubic coarse cells (edges between
+#: h/2 and 2h, h = b / Coarse cells across gap): the interface cells are about
+#: as wide as they are tall, so Cells per interface holds in every direction
+#: to within a factor 2.
+THREE_D_CUBIC = THREE_D_COARSE + ["Mesh/Cylinder cells=cubic cells",
+                                  "Mesh/Min level=0"]
 
 
 #: The living-bridge scenes of prm/ at every model level. Each observable is
@@ -274,6 +280,9 @@ LIVING = {
             "phasefield 3D obstacle Q1, coarse": [
                 ("eps 8", THREE_D_COARSE + eps(8) + [
                     "Phase field/Time stepping/Tolerance=1e-2"])],
+            "phasefield 3D obstacle Q1, cubic cells": [
+                ("eps 8", THREE_D_CUBIC + eps(8) + [
+                    "Phase field/Time stepping/Tolerance=1e-2"])],
         }),
     "bridge": dict(
         prm="prm/bridge.prm", np=1, common=[],
@@ -287,6 +296,8 @@ LIVING = {
                 ("eps 4 (shipped)", eps(4)), ("eps 2", eps(2))],
             "phasefield 3D quartic Q1, coarse": [
                 ("eps 12", THREE_D_COARSE + eps(12))],
+            "phasefield 3D quartic Q1, cubic cells": [
+                ("eps 12", THREE_D_CUBIC + eps(12))],
         }),
     "cylinder_limit": dict(
         prm="prm/cylinder_limit.prm", np=1, common=[],
@@ -300,6 +311,9 @@ LIVING = {
                 ("eps 4", eps(4)), ("eps 2", eps(2))],
             "phasefield 3D quartic Q1, coarse": [
                 ("eps 12", THREE_D_COARSE + eps(12) + [
+                    "Phase field/Time stepping/Tolerance=1e-2"])],
+            "phasefield 3D quartic Q1, cubic cells": [
+                ("eps 12", THREE_D_CUBIC + eps(12) + [
                     "Phase field/Time stepping/Tolerance=1e-2"])],
         }),
     "forced_rupture": dict(
