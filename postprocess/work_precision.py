@@ -93,7 +93,13 @@ STATIC_TARGET = 0.005
 STATIC_LEVEL_FAMILIES = ("obstacle Q2, 4 cells/2eps",
                          "obstacle Q2, 4 cells/2eps, nested (shipped)",
                          "quasistatic",
-                         "3D obstacle Q2, 2 cells/2eps")
+                         "3D obstacle Q2, 2 cells/2eps",
+                         "3D obstacle Q1, cubic cells, 2 cells/2eps")
+
+
+#: 3D on the cylinder of about cubic coarse cells, whose coarse cells are
+#: already small (THREE_D_CUBIC below).
+CUBIC = ["Mesh/Cylinder cells=cubic cells", "Mesh/Min level=0"]
 
 
 #: The static bridge's runs without the scene's nested iteration.
@@ -204,6 +210,11 @@ SCENES = {
             "3D obstacle Q2, 2 cells/2eps": [
                 ("eps 12", DIRECT + static_3d(2, 12)),
                 ("eps 8", DIRECT + static_3d(2, 8))],
+            # Q2 on the cubic cells (about 1.4e5 DoFs) took 158 s for its
+            # first step, so the cubic-cell cylinder runs Q1
+            "3D obstacle Q1, cubic cells, 2 cells/2eps": [
+                ("eps 12", DIRECT + static_3d(1, 12) + CUBIC),
+                ("eps 8", DIRECT + static_3d(1, 8) + CUBIC)],
         }),
     "sessile_cap": dict(
         prm="prm/verification/sessile_drop.prm", np=1, common=[],
@@ -249,9 +260,10 @@ THREE_D_COARSE = ["Geometry/Dimension=3", "Mesh/Cells per interface=2",
 #: The same on the cylinder built of about cubic coarse cells (edges between
 #: h/2 and 2h, h = b / Coarse cells across gap): the interface cells are about
 #: as wide as they are tall, so Cells per interface holds in every direction
-#: to within a factor 2.
-THREE_D_CUBIC = THREE_D_COARSE + ["Mesh/Cylinder cells=cubic cells",
-                                  "Mesh/Min level=0"]
+#: to within a factor 2. The coarse cells are already small, so Min level 0
+#: where the number of coarse layers is even (R1 is measured on the mesh
+#: plane z = 0, which must span the cylinder).
+THREE_D_CUBIC = THREE_D_COARSE + CUBIC
 
 
 #: The living-bridge scenes of prm/ at every model level. Each observable is
@@ -280,8 +292,10 @@ LIVING = {
             "phasefield 3D obstacle Q1, coarse": [
                 ("eps 8", THREE_D_COARSE + eps(8) + [
                     "Phase field/Time stepping/Tolerance=1e-2"])],
+            # three coarse layers: Min level 1 puts a mesh plane at z = 0
             "phasefield 3D obstacle Q1, cubic cells": [
                 ("eps 8", THREE_D_CUBIC + eps(8) + [
+                    "Mesh/Min level=1",
                     "Phase field/Time stepping/Tolerance=1e-2"])],
         }),
     "bridge": dict(
@@ -626,12 +640,15 @@ def plot(name, rows, path, note):
 def level_of(family):
     """The model level of a family: its first word if that names a reduced
     level, else the phase field: 3D if "3D" is a word of the name before its
-    first comma, 2D otherwise."""
+    first comma (on the cubic-cell cylinder if the name says so), 2D
+    otherwise."""
     first = family.split(" ")[0]
     if first in ("ode", "quasistatic"):
         return first
-    return "phasefield 3D" if "3D" in family.split(",")[0].split() \
-        else "phasefield"
+    if "3D" not in family.split(",")[0].split():
+        return "phasefield"
+    return "phasefield 3D, cubic cells" if "cubic cells" in family \
+        else "phasefield 3D"
 
 
 def cheapest(rows, key, target, bar=0.0):
@@ -666,7 +683,8 @@ def levels_chart(out, path):
                                       math.ceil(len(panels) / columns)),
                              squeeze=False)
     style = {"ode": ("s", "tab:green"), "quasistatic": ("D", "tab:orange"),
-             "phasefield": ("o", "tab:blue"), "phasefield 3D": ("^", "tab:red")}
+             "phasefield": ("o", "tab:blue"), "phasefield 3D": ("^", "tab:red"),
+             "phasefield 3D, cubic cells": ("v", "darkred")}
     drawn = set()
     print("| scene | observable | target | cheapest set-up that meets it | "
           "error | wall s |")

@@ -161,6 +161,20 @@ namespace livebridge
                                 format_number(R_bridge + 3 * eps) + " µm");
         }
 
+      // 3D measures R1 on the mesh plane z = 0, and only a plane that spans
+      // the whole cylinder counts
+      if (bridge && g.dimension == 3 && pf.mesh_file.empty() &&
+          pf.min_level == 0 && pf.coarse_cells_across_gap % 2 == 1)
+        throw_input_error(
+          parameters,
+          "Mesh/Min level",
+          "0",
+          "leaves no mesh plane across the whole cylinder at z = 0 with an "
+          "odd Mesh/Coarse cells across gap (" +
+            std::to_string(pf.coarse_cells_across_gap) +
+            "), so R1 is never measured in 3D; use Min level >= 1 or an "
+            "even number of coarse cells across the gap");
+
       // Cells at the finest level: the coarse slab refined Min level times,
       // plus a band of the finest cells about the interface.
       const unsigned int dim = g.dimension;

@@ -179,6 +179,8 @@ expect_error "c_beta below c_alpha" "c_beta" \
   --set "Phase field/c_beta=0.2" "$src/prm/verification/pfhub_bm1b.prm"
 expect_error "domain narrower than the aggregate" "Domain radius = 50: must exceed the initial bridge radius" \
   --set "Geometry/Domain radius=50" "$src/prm/small_bridge.prm"
+expect_error "3D without a mid-plane" "Mesh/Min level = 0: leaves no mesh plane across the whole cylinder at z = 0" \
+  --set "Geometry/Dimension=3" --set "Mesh/Min level=0" "$src/prm/small_bridge.prm"
 expect_error "interface wider than the bridge" "Interface width = 40: must be below a quarter of the plate gap" \
   --set "Phase field/Interface width=40" "$src/prm/small_bridge.prm"
 expect_error "plate gap of 1e-300" "Plate gap = 1e-300: must be 0" \
