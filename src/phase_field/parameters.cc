@@ -293,14 +293,14 @@ namespace livebridge
         cylinder_cells,
         "3D GridGenerator cylinder r < R, |z| < b/2 (Mesh/File empty). "
         "'five-cell disk': GridGenerator's cylinder, five coarse cells per "
-        "layer, their horizontal edges 2-5 times the vertical one or more "
-        "(about R / (b / Coarse cells across gap)), so a level that resolves "
-        "the interface vertically leaves it coarse across the bridge's side. "
-        "'cubic cells': a disk refined until its edges are about h = b / "
-        "Coarse cells across gap (between h/2 and 2h), extruded in that many "
-        "layers: about pi R^2 / h^2 coarse cells per layer, so Min level 0 "
-        "suits it, and 'Count interface cells along = longest edge' costs "
-        "little more than 'shortest edge' on it.",
+        "layer, their horizontal edges several times the vertical one (up to "
+        "5 times at R = 250 um, b = 140 um, 2 layers), so a level that "
+        "resolves the interface vertically leaves it coarse across the "
+        "bridge's side. 'cubic cells': a disk refined until its edges are "
+        "about h = b / Coarse cells across gap (between h/2 and 2h), extruded "
+        "in that many layers: about pi R^2 / h^2 coarse cells per layer, so "
+        "Min level 0 suits it (Min level >= 1 if the number of layers is "
+        "odd: R1 is measured on the mesh plane z = 0).",
         Patterns::Selection("five-cell disk|cubic cells"));
       prm.add_parameter("Min level",
                         min_level,
