@@ -312,6 +312,10 @@ LIVING = {
                 ("eps 12", THREE_D_COARSE + eps(12))],
             "phasefield 3D quartic Q1, cubic cells": [
                 ("eps 12", THREE_D_CUBIC + eps(12))],
+            # the axisymmetric run's film model, on the same 3D mesh
+            "phasefield 3D quartic Q1, cubic cells, radial film": [
+                ("eps 12, radial film", THREE_D_CUBIC + eps(12) +
+                 ["Film/Plate film=radial"])],
         }),
     "cylinder_limit": dict(
         prm="prm/cylinder_limit.prm", np=1, common=[],
