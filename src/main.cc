@@ -304,12 +304,30 @@ namespace
         return;
     setenv("OMPI_MCA_pml", "ob1", /*overwrite=*/0);
   }
+
+  /**
+   * Open MPI's MPI-IO (ompio) guards a file's shared file pointer with a
+   * named POSIX semaphore, /dev/shm/sem.OMPIO_<file name>, one for every
+   * process on the machine that opens a file of that name. A run killed while
+   * it holds it (SIGKILL during a checkpoint) leaves it taken, and then every
+   * later MPI_File_open of a checkpoint file of that name on the machine
+   * waits for ever. The checkpoints (p4est's save and load) never use the
+   * shared file pointer, so that component ("sm") is left out; Open MPI then
+   * takes one that locks with fcntl, which the kernel releases when a
+   * process dies. The environment's own choice (OMPI_MCA_sharedfp) is kept.
+   */
+  void
+  no_shared_file_pointer_semaphores()
+  {
+    setenv("OMPI_MCA_sharedfp", "^sm", /*overwrite=*/0);
+  }
 } // namespace
 
 int
 main(int argc, char **argv)
 {
   skip_network_probe_for_singletons();
+  no_shared_file_pointer_semaphores();
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   const FailureCommunicator                failure;
   const bool                               root =

@@ -22,7 +22,8 @@
 #     of a running run exits 2 and leaves its files;
 #  8. a run on a relative Mesh/File resumes from another working directory
 #     (parameters.prm records the mesh's absolute path); one whose record
-#     holds the relative path resumes from the directory it ran in.
+#     holds the relative path resumes from the directory it ran in;
+#  9. a stale, taken MPI-IO semaphore of a checkpoint file hangs nothing.
 # Usage: checkpoint_test.sh MPIEXEC LIVEBRIDGE SOURCE_DIR WORK_DIR
 set -u
 mpiexec=$1
@@ -262,6 +263,28 @@ sed -i "s|^\( *set File *= \).*slab.msh|\1slab.msh|" relmesh/parameters.prm
 (cd meshrun && "$exe" --quiet --resume ../relmesh --set "Time/End time=0.006") \
   >>relmesh.log 2>&1 ||
   { say_fail "a recorded relative Mesh/File: the resume from its directory failed"; tail -3 relmesh.log; }
+
+# 9. a run killed while Open MPI's ompio holds the named semaphore of a
+#    checkpoint file (/dev/shm/sem.OMPIO_mesh_fixed.data, one per file name
+#    and machine) leaves it taken, and a later checkpoint that waits for it
+#    waits for ever: with such a taken semaphore in place a run and its
+#    resume must still finish
+made=$(/usr/bin/python3 - /OMPIO_mesh_fixed.data <<'EOF'
+import _multiprocessing, sys
+try:
+    _multiprocessing.SemLock(1, 0, 1, sys.argv[1], False)  # value 0: taken
+    print("made")
+except FileExistsError:
+    print("there")
+EOF
+)
+timeout -s KILL 120 "$exe" "${base[@]}" --set "Time/End time=0.002" \
+  --output semrun "$prm" >semrun.log 2>&1 ||
+  say_fail "a run beside a taken checkpoint semaphore did not finish (exit $?)"
+timeout -s KILL 120 "$exe" --quiet --resume semrun \
+  --set "Time/End time=0.004" >>semrun.log 2>&1 ||
+  say_fail "its resume beside a taken checkpoint semaphore did not finish"
+[ "$made" = made ] && rm -f /dev/shm/sem.OMPIO_mesh_fixed.data
 
 [ $fail = 0 ] && echo "checkpoint test passed"
 exit $fail
