@@ -88,6 +88,17 @@ namespace livebridge
         relabel_rectangle(tria, s.axisymmetric);
       }
 
+      /** The longest edge of a cell. */
+      template <typename CellIterator>
+      double
+      longest_edge(const CellIterator &cell)
+      {
+        double h = 0;
+        for (const unsigned int l : cell->line_indices())
+          h = std::max(h, cell->line(l)->diameter());
+        return h;
+      }
+
       /** Shortest and longest edge of the active cells. */
       std::pair<double, double>
       edge_range(const Triangulation<2> &tria)
@@ -407,10 +418,8 @@ namespace livebridge
             if (in_band && settings.interface_cell_size > 0)
               {
                 // the level at which this cell's longest edge fits
-                double longest = 0;
-                for (const unsigned int l : cell->line_indices())
-                  longest = std::max(longest, cell->line(l)->diameter());
-                const double fit = settings.interface_cell_size /
+                const double longest = longest_edge(cell);
+                const double fit     = settings.interface_cell_size /
                                    double(1u << plate_levels) * (1 + 1e-9);
                 target = level;
                 for (double h = longest; h > fit; h /= 2)
@@ -547,8 +556,7 @@ namespace livebridge
       double h = 0;
       for (const auto &cell : triangulation.active_cell_iterators())
         if (cell->is_locally_owned())
-          for (const unsigned int l : cell->line_indices())
-            h = std::max(h, cell->line(l)->diameter());
+          h = std::max(h, longest_edge(cell));
       return Utilities::MPI::max(h, mpi_communicator);
     }
 
