@@ -5,8 +5,15 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/utilities.h>
+#include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_values.h>
+
 #include <deal.II/fe/mapping_q.h>
+
+#include <deal.II/hp/fe_collection.h>
+
+#include <deal.II/non_matching/fe_values.h>
+#include <deal.II/non_matching/mesh_classifier.h>
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/vector_tools.h>
 
@@ -51,26 +58,68 @@ namespace livebridge
     double
     CahnHilliard<dim>::tissue_region_volume() const
     {
-      // equal-weight midpoints of m^dim sub-cells: the weight of a point is
-      // its sub-cell's share of the cell
-      const QIterated<dim> sub_cells(QMidpoint<1>(), dim == 2 ? 8 : 4);
-      FEValues<dim>        fe_values(fe,
-                              sub_cells,
-                              update_values | update_quadrature_points |
-                                update_JxW_values);
-      std::vector<double>  phi(sub_cells.size());
-      const FEValuesExtractors::Scalar phi_x(0);
-      const double                     level =
+      // The region {phi_h > level} is {psi < 0} for the level set psi =
+      // level - phi_h, a copy of phi in its own scalar space. deal.II's
+      // immersed quadratures (Saye's algorithm) integrate over it exactly up
+      // to the quadrature order on every cut cell, so the measure does not
+      // depend on how the interface lies in the mesh; sampling phi on a
+      // sub-cell grid is biased by up to half a sub-cell along a surface
+      // that follows mesh lines, such as a straight bridge's free surface.
+      const FiniteElement<dim> &phi_fe = fe.base_element(0);
+      DoFHandler<dim>           phi_dofs(triangulation);
+      phi_dofs.distribute_dofs(phi_fe);
+      const IndexSet &phi_owned = phi_dofs.locally_owned_dofs();
+      IndexSet        phi_relevant;
+      DoFTools::extract_locally_relevant_dofs(phi_dofs, phi_relevant);
+
+      const double level =
         0.5 * (settings.energy->c_alpha() + settings.energy->c_beta());
-      double V = 0;
+      Vector owned_level_set(phi_owned, mpi_communicator);
+      std::vector<types::global_dof_index> system_indices(fe.n_dofs_per_cell()),
+        phi_indices(phi_fe.n_dofs_per_cell());
+      auto phi_cell = phi_dofs.begin_active();
       for (const auto &cell : dof_handler.active_cell_iterators())
+        {
+          if (cell->is_locally_owned())
+            {
+              cell->get_dof_indices(system_indices);
+              phi_cell->get_dof_indices(phi_indices);
+              for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
+                {
+                  const auto component = fe.system_to_component_index(i);
+                  if (component.first == 0 &&
+                      phi_owned.is_element(phi_indices[component.second]))
+                    owned_level_set[phi_indices[component.second]] =
+                      level - solution[system_indices[i]];
+                }
+            }
+          ++phi_cell;
+        }
+      owned_level_set.compress(VectorOperation::insert);
+      Vector level_set(phi_owned, phi_relevant, mpi_communicator);
+      level_set = owned_level_set;
+
+      NonMatching::MeshClassifier<dim> classifier(phi_dofs, level_set);
+      classifier.reclassify();
+      NonMatching::RegionUpdateFlags flags;
+      flags.inside = update_quadrature_points | update_JxW_values;
+      // NonMatching::FEValues keeps references to the collection
+      const hp::FECollection<dim> phi_fe_collection(phi_fe);
+      NonMatching::FEValues<dim>  region_values(phi_fe_collection,
+                                               QGauss<1>(fe.degree + 2),
+                                               flags,
+                                               classifier,
+                                               phi_dofs,
+                                               level_set);
+      double                      V = 0;
+      for (const auto &cell : phi_dofs.active_cell_iterators())
         if (cell->is_locally_owned())
           {
-            fe_values.reinit(cell);
-            fe_values[phi_x].get_function_values(solution, phi);
-            for (unsigned int q = 0; q < sub_cells.size(); ++q)
-              if (phi[q] > level)
-                V += weight(fe_values.quadrature_point(q)) * fe_values.JxW(q);
+            region_values.reinit(cell);
+            const auto &inside = region_values.get_inside_fe_values();
+            if (inside)
+              for (unsigned int q = 0; q < inside->n_quadrature_points; ++q)
+                V += weight(inside->quadrature_point(q)) * inside->JxW(q);
           }
       return geometric_factor() * Utilities::MPI::sum(V, mpi_communicator);
     }

@@ -12,6 +12,7 @@
 
 #include "pf_test_tools.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace
@@ -369,4 +370,68 @@ TEST(PhaseFieldMesh, CubicCellCylinderIsTheCylinderInAboutCubicCells)
               1.0,
               1e-12);
   EXPECT_NEAR(volume / (M_PI * R * R * b), 1.0, 0.03);
+}
+
+namespace
+{
+  /** phi falling linearly through 1/2 on the surface r = R + slope z over
+   *  a band of 6 eps, 1 inside and 0 outside it. */
+  class LinearProfile : public dealii::Function<2>
+  {
+  public:
+    LinearProfile(const double R, const double slope, const double eps)
+        : R(R)
+        , slope(slope)
+        , eps(eps)
+    {
+    }
+    double
+    value(const dealii::Point<2> &p, unsigned int = 0) const override
+    {
+      const double d = p[0] - (R + slope * p[1]);
+      return std::clamp(0.5 - d / (6 * eps), 0.0, 1.0);
+    }
+
+  private:
+    const double R, slope, eps;
+  };
+} // namespace
+
+TEST(PhaseFieldMesh, TissueRegionVolumeIsExactOnAnyCut)
+{
+  // The volume of {phi > 1/2} of a field that is linear across its
+  // interface is the frustum r < R + slope z between the plates, whether
+  // the surface runs along mesh lines, between them or across them. The
+  // field is interpolated exactly by Q1 and Q2, so the measure must be
+  // exact to round-off. A sub-cell sampling of phi would miss by up to half
+  // a sub-cell times the surface.
+  livebridge::SceneParameters p;
+  p.read(std::string(LIVEBRIDGE_SOURCE_DIR) +
+           "/prm/verification/static_bridge.prm",
+         {});
+  for (const unsigned int degree : {1u, 2u})
+    {
+      auto s = livebridge::phase_field::make_settings(p);
+      // the band (6 eps = 24 µm) refined to cells of about 1 µm
+      s.degree    = degree;
+      s.min_level = 2;
+      s.max_level = 6;
+      livebridge::phase_field::CahnHilliard<2> ch(MPI_COMM_WORLD, s);
+      ch.make_mesh();
+      const double eps = s.energy->interface_width(), b = s.plate_gap;
+      // 80 µm is a coarse mesh line; the others cut cells at 0.3 and 0.01 of
+      // their width or cross them obliquely
+      for (const auto &[R, slope] : std::vector<std::pair<double, double>>{
+             {80.0, 0.0}, {80.3, 0.0}, {80.01, 0.0}, {81.7, 0.2}})
+        {
+          ch.set_initial_condition(LinearProfile(R, slope, eps));
+          const double exact =
+            M_PI * b * (R * R + slope * slope * b * b / 12.0);
+          const double V = ch.tissue_region_volume();
+          std::cout << "Q" << degree << ", r = " << R << " + " << slope
+                    << " z: V / V_exact - 1 = " << V / exact - 1 << std::endl;
+          EXPECT_NEAR(V / exact, 1.0, 1e-10)
+            << "Q" << degree << ", R = " << R << ", slope = " << slope;
+        }
+    }
 }

@@ -195,8 +195,8 @@ namespace livebridge
       double
       volume() const;
       /** Volume of the tissue region phi > (c_alpha + c_beta)/2 (x 2 pi in
-       *  axisymmetric mode): phi sampled at the midpoints of 8^2 (2D) or
-       *  4^3 (3D) sub-cells of every cell. */
+       *  axisymmetric mode), integrated over the region the finite-element
+       *  phi encloses with immersed quadratures on the cut cells. */
       double
       tissue_region_volume() const;
       /** Free energy F (x 2 pi in axisymmetric mode). */
