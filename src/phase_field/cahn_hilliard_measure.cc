@@ -30,6 +30,61 @@ namespace livebridge
   {
     using namespace dealii;
 
+    namespace
+    {
+      /**
+       * psi = level - phi_h as a function of its own scalar space (the
+       * space of phi, on the same mesh): the tissue region {phi_h > level}
+       * is {psi < 0}, the form deal.II's immersed quadratures take.
+       */
+      template <int dim>
+      struct TissueLevelSet
+      {
+        TissueLevelSet(const Triangulation<dim>            &triangulation,
+                       const DoFHandler<dim>               &system_dofs,
+                       const TrilinosWrappers::MPI::Vector &solution,
+                       const double                         level,
+                       const MPI_Comm                       communicator)
+            : dofs(triangulation)
+        {
+          const FiniteElement<dim> &system_fe = system_dofs.get_fe();
+          const FiniteElement<dim> &phi_fe    = system_fe.base_element(0);
+          dofs.distribute_dofs(phi_fe);
+          const IndexSet &owned = dofs.locally_owned_dofs();
+          IndexSet        relevant;
+          DoFTools::extract_locally_relevant_dofs(dofs, relevant);
+          TrilinosWrappers::MPI::Vector owned_values(owned, communicator);
+          std::vector<types::global_dof_index> system_indices(
+            system_fe.n_dofs_per_cell()),
+            phi_indices(phi_fe.n_dofs_per_cell());
+          auto phi_cell = dofs.begin_active();
+          for (const auto &cell : system_dofs.active_cell_iterators())
+            {
+              if (cell->is_locally_owned())
+                {
+                  cell->get_dof_indices(system_indices);
+                  phi_cell->get_dof_indices(phi_indices);
+                  for (unsigned int i = 0; i < system_fe.n_dofs_per_cell(); ++i)
+                    {
+                      const auto c = system_fe.system_to_component_index(i);
+                      if (c.first == 0 &&
+                          owned.is_element(phi_indices[c.second]))
+                        owned_values[phi_indices[c.second]] =
+                          level - solution[system_indices[i]];
+                    }
+                }
+              ++phi_cell;
+            }
+          owned_values.compress(VectorOperation::insert);
+          values.reinit(owned, relevant, communicator);
+          values = owned_values;
+        }
+
+        DoFHandler<dim>               dofs;
+        TrilinosWrappers::MPI::Vector values;
+      };
+    } // namespace
+
     template <int dim>
     double
     CahnHilliard<dim>::volume() const
@@ -58,61 +113,33 @@ namespace livebridge
     double
     CahnHilliard<dim>::tissue_region_volume() const
     {
-      // The region {phi_h > level} is {psi < 0} for the level set psi =
-      // level - phi_h, a copy of phi in its own scalar space. deal.II's
-      // immersed quadratures (Saye's algorithm) integrate over it exactly up
-      // to the quadrature order on every cut cell, so the measure does not
-      // depend on how the interface lies in the mesh; sampling phi on a
-      // sub-cell grid is biased by up to half a sub-cell along a surface
-      // that follows mesh lines, such as a straight bridge's free surface.
-      const FiniteElement<dim> &phi_fe = fe.base_element(0);
-      DoFHandler<dim>           phi_dofs(triangulation);
-      phi_dofs.distribute_dofs(phi_fe);
-      const IndexSet &phi_owned = phi_dofs.locally_owned_dofs();
-      IndexSet        phi_relevant;
-      DoFTools::extract_locally_relevant_dofs(phi_dofs, phi_relevant);
-
-      const double level =
-        0.5 * (settings.energy->c_alpha() + settings.energy->c_beta());
-      Vector owned_level_set(phi_owned, mpi_communicator);
-      std::vector<types::global_dof_index> system_indices(fe.n_dofs_per_cell()),
-        phi_indices(phi_fe.n_dofs_per_cell());
-      auto phi_cell = phi_dofs.begin_active();
-      for (const auto &cell : dof_handler.active_cell_iterators())
-        {
-          if (cell->is_locally_owned())
-            {
-              cell->get_dof_indices(system_indices);
-              phi_cell->get_dof_indices(phi_indices);
-              for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
-                {
-                  const auto component = fe.system_to_component_index(i);
-                  if (component.first == 0 &&
-                      phi_owned.is_element(phi_indices[component.second]))
-                    owned_level_set[phi_indices[component.second]] =
-                      level - solution[system_indices[i]];
-                }
-            }
-          ++phi_cell;
-        }
-      owned_level_set.compress(VectorOperation::insert);
-      Vector level_set(phi_owned, phi_relevant, mpi_communicator);
-      level_set = owned_level_set;
-
-      NonMatching::MeshClassifier<dim> classifier(phi_dofs, level_set);
+      // deal.II's immersed quadratures (Saye's algorithm) integrate over the
+      // region phi_h > level exactly up to the quadrature order on every cut
+      // cell, so the measure does not depend on how the interface lies in
+      // the mesh. Sampling phi on a sub-cell grid is biased by up to half a
+      // sub-cell along a surface that follows mesh lines, such as a straight
+      // bridge's free surface.
+      const TissueLevelSet<dim>        level_set(triangulation,
+                                          dof_handler,
+                                          solution,
+                                          0.5 * (settings.energy->c_alpha() +
+                                                 settings.energy->c_beta()),
+                                          mpi_communicator);
+      NonMatching::MeshClassifier<dim> classifier(level_set.dofs,
+                                                  level_set.values);
       classifier.reclassify();
       NonMatching::RegionUpdateFlags flags;
       flags.inside = update_quadrature_points | update_JxW_values;
       // NonMatching::FEValues keeps references to the collection
-      const hp::FECollection<dim> phi_fe_collection(phi_fe);
-      NonMatching::FEValues<dim>  region_values(phi_fe_collection,
+      const hp::FECollection<dim> phi_fe(level_set.dofs.get_fe());
+      NonMatching::FEValues<dim>  region_values(phi_fe,
                                                QGauss<1>(fe.degree + 2),
                                                flags,
                                                classifier,
-                                               phi_dofs,
-                                               level_set);
+                                               level_set.dofs,
+                                               level_set.values);
       double                      V = 0;
-      for (const auto &cell : phi_dofs.active_cell_iterators())
+      for (const auto &cell : level_set.dofs.active_cell_iterators())
         if (cell->is_locally_owned())
           {
             region_values.reinit(cell);
@@ -491,26 +518,37 @@ namespace livebridge
         {
           // 3D: radius of the disk of equal area, sqrt(area{phi > 1/2}/pi),
           // on every horizontal mesh plane (z = const faces, each counted
-          // once from the cell above it; plates included). The area is a
-          // midpoint rule on a 6 x 6 grid per face (the indicator is immune
-          // to the O(eps/R) shift of the bulk phases, unlike int phi). Only
-          // planes whose faces tile the whole cross-section (total face area
-          // that of the largest to 1e-3) count: R1 at z = 0 (needs an even
-          // number of coarse layers), r_contact on the plates, R_neck the
-          // smallest of all.
-          const QIterated<dim - 1> face_q(QMidpoint<1>(), 6);
+          // once from the cell above it; plates included). The area of a cut
+          // face is integrated with an immersed quadrature over the part
+          // where phi_h > 1/2, exact like the volume's (the indicator is
+          // immune to the O(eps/R) shift of the bulk phases, unlike int phi).
+          // Only planes whose faces tile the whole cross-section (total face
+          // area that of the largest to 1e-3) count: R1 at z = 0 (needs an
+          // even number of coarse layers), r_contact on the plates, R_neck
+          // the smallest of all.
+          const TissueLevelSet<dim> level_set(
+            triangulation, dof_handler, solution, level, mpi_communicator);
+          NonMatching::MeshClassifier<dim> classifier(level_set.dofs,
+                                                      level_set.values);
+          classifier.reclassify();
+          const hp::QCollection<1> cut_q(QGauss<1>(fe.degree + 2));
+          NonMatching::DiscreteFaceQuadratureGenerator<dim> cut_faces(
+            cut_q, level_set.dofs, level_set.values);
+          const FiniteElement<dim> &phi_fe = level_set.dofs.get_fe();
+          const QGauss<dim - 1>     face_q(fe.degree + 2);
           // cubic mapping: faces on the curved wall follow the manifold, so
           // every full plane has the area pi R^2 whatever its refinement
-          const MappingQ<dim>              mapping(3);
-          FEFaceValues<dim>                fe_face(mapping,
-                                    fe,
-                                    face_q,
-                                    update_values | update_JxW_values);
-          std::vector<double>              phi(face_q.size());
-          const FEValuesExtractors::Scalar phi_x(0);
+          const MappingQ<dim> mapping(3);
+          FEFaceValues<dim> fe_face(mapping, phi_fe, face_q, update_JxW_values);
+          const auto        area = [](const FEFaceValues<dim> &values) {
+            double A = 0;
+            for (unsigned int q = 0; q < values.n_quadrature_points; ++q)
+              A += values.JxW(q);
+            return A;
+          };
           // key: z in units of 1e-8 b -> (face area, area with phi > 1/2)
           std::map<long long, std::array<double, 2>> planes;
-          for (const auto &cell : dof_handler.active_cell_iterators())
+          for (const auto &cell : level_set.dofs.active_cell_iterators())
             if (cell->is_locally_owned())
               for (const auto f : cell->face_indices())
                 {
@@ -528,13 +566,43 @@ namespace livebridge
                         : !(cell->center()[dim - 1] > zf))
                     continue;
                   fe_face.reinit(cell, f);
-                  fe_face[phi_x].get_function_values(solution, phi);
                   auto &a = planes[std::llround(zf / b * 1e8)];
-                  for (unsigned int q = 0; q < face_q.size(); ++q)
+                  a[0] += area(fe_face);
+                  switch (classifier.location_to_level_set(cell, f))
                     {
-                      a[0] += fe_face.JxW(q);
-                      if (phi[q] > level)
-                        a[1] += fe_face.JxW(q);
+                      case NonMatching::LocationToLevelSet::inside:
+                        a[1] += area(fe_face);
+                        break;
+                      case NonMatching::LocationToLevelSet::intersected:
+                        {
+                          cut_faces.generate(cell, f);
+                          const Quadrature<dim - 1> &inside =
+                            cut_faces.get_inside_quadrature();
+                          if (inside.size() > 0)
+                            {
+                              // the cubic mapping only where a wall face
+                              // curves the cell: its set-up per point set is
+                              // most of the cost of the measures
+                              bool at_wall = false;
+                              for (const auto g : cell->face_indices())
+                                at_wall =
+                                  at_wall || (cell->face(g)->at_boundary() &&
+                                              cell->face(g)->boundary_id() ==
+                                                boundary::outer_wall);
+                              FEFaceValues<dim> cut(
+                                at_wall
+                                  ? static_cast<const Mapping<dim> &>(mapping)
+                                  : StaticMappingQ1<dim>::mapping,
+                                phi_fe,
+                                inside,
+                                update_JxW_values);
+                              cut.reinit(cell, f);
+                              a[1] += area(cut);
+                            }
+                          break;
+                        }
+                      default:
+                        break;
                     }
                 }
           std::vector<double> flat_planes;

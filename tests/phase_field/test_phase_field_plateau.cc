@@ -2,10 +2,11 @@
 // Neumann ends): a cylinder of radius R perturbed by the half-wavelength mode
 // R (1 + a sin(pi z/b)) (antisymmetric about the mid-plane) is stable for
 // b < pi R and pinches off for b > pi R. Scene prm/verification/
-// plateau_rayleigh.prm (R = 50 µm, eps = 3 µm, a = 0.05): at b = 0.9 pi R the
+// plateau_rayleigh.prm (R = 50 µm, eps = 1.5 µm, a = 0.05): at b = 0.9 pi R the
 // asymmetry r_contact_top - r_contact_bottom decays at every output and the
 // bridge stays whole; at b = 1.1 pi R it grows at every output, the bottom
-// (narrowed) end thins out and the bridge pinches off there.
+// (narrowed) end thins out and the bridge pinches off there. In both, less
+// than 1 % of the tissue lies outside {phi > 1/2}.
 #include <gtest/gtest.h>
 
 #include "pf_test_tools.h"
@@ -31,8 +32,8 @@ TEST(PhaseFieldPlateau, StableBelowPiR)
   const auto   out =
     pf_test::run_scene("plateau_rayleigh.prm",
                        {"Geometry/Plate gap=" + std::to_string(0.9 * M_PI * R),
-                        "Time/End time=20",
-                        "Output/Interval=2"},
+                        "Time/End time=30",
+                        "Output/Interval=3"},
                        "plateau_stable");
   const auto a = asymmetry(out);
   for (std::size_t k = 0; k < a.size(); ++k)
@@ -52,6 +53,7 @@ TEST(PhaseFieldPlateau, StableBelowPiR)
   EXPECT_LT(std::abs(out.final_volume - out.initial_volume),
             1e-10 * out.initial_volume);
   EXPECT_LE(out.max_energy_increase, 1e-12);
+  EXPECT_LT(out.result.max_bridge_volume_defect, 0.01);
 }
 
 TEST(PhaseFieldPlateau, PinchesAbovePiR)
@@ -78,7 +80,7 @@ TEST(PhaseFieldPlateau, PinchesAbovePiR)
   // the narrowed (bottom) end pinches, the top end takes the volume
   const auto &last = out.records.back();
   ASSERT_TRUE(last.r_contact_top_um && last.R_neck_um);
-  EXPECT_LT(*last.R_neck_um, 2 * 3.0);
+  EXPECT_LT(*last.R_neck_um, 2 * 1.5);
   EXPECT_GT(*last.r_contact_top_um, 1.2 * R);
   // the run ends at the step where the test fires: t_rupture lies within
   // that last step
@@ -88,4 +90,5 @@ TEST(PhaseFieldPlateau, PinchesAbovePiR)
   EXPECT_LT(std::abs(out.final_volume - out.initial_volume),
             1e-10 * out.initial_volume);
   EXPECT_LE(out.max_energy_increase, 1e-12);
+  EXPECT_LT(out.result.max_bridge_volume_defect, 0.01);
 }
