@@ -33,7 +33,11 @@ import livebridge_io as lio  # noqa: E402
 
 ROOT = lio.ROOT
 CYLINDER_GAPS = (126, 160, 203, 240, 270, 300)
-# rupture map at the paper's compression (R0 [µm], C): 100 h, stop at rupture
+# rupture map at the paper's compression (R0 [µm], C): 100 h, stop at rupture,
+# with the quartic well at eps = 4 µm (the set-up of docs/validation.md's
+# table; at the scene's own eps the six runs take hours each)
+RUPTURE_SETUP = ("Phase field/Free energy=tissue",
+                 "Phase field/Interface width=4")
 RUPTURE_CASES = ((80, 0.35), (100, 0.35), (120, 0.35), (140, 0.35),
                  (100, 0.3), (100, 0.4))
 
@@ -155,7 +159,8 @@ def main():
                           "Geometry/Compression ratio=%g" % C,
                           "Geometry/Domain radius=%g" % (3 * R0 + 50),
                           "Time/End time=100", "Output/Interval=1",
-                          "Model/Stop at rupture=true"]))
+                          "Model/Stop at rupture=true",
+                          *RUPTURE_SETUP]))
     failed = 0
     with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
         futures = [pool.submit(run, args.livebridge, prm, out, sets,

@@ -81,4 +81,4 @@ livebridge_gold_test(pfhub_bm1b_reference
   prm/verification/pfhub_bm1b_reference.prm LABEL slow
   SET "Time/End time=20" "Output/Interval=5")
 livebridge_gold_test(bridge_3d prm/verification/bridge_3d.prm MPI 2 LABEL slow
-  SET "Phase field/Linear solver=amg" "Time/End time=2e4")
+  SET "Phase field/Interface width=12" "Time/End time=2e4")

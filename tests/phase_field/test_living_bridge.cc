@@ -141,14 +141,22 @@ TEST(LivingBridge, MovingPlatesConserveVolume)
 }
 
 // The 3D living bridge with the planar film (PlateFilm) on both plates: a
-// cylinder at theta = 90 deg (no relaxation transient), 0.6 h on the coarse
-// mesh of bridge_3d.prm. The films' mean front radii advance at v_s, the
-// books close, and the films hold about what the feet gave them.
+// cylinder at theta = 90 deg (no relaxation transient), 0.6 h in
+// bridge_3d.prm's cylinder, coarse: the quartic well at eps = 12 µm on
+// GridGenerator's five-cell disk. The films' mean front radii advance at
+// v_s, the books close, and the films hold about what the feet gave them.
 TEST(LivingBridge, PlateFilm3DSpeedAndMassBalance)
 {
   const auto out =
     pf_test::run_scene("bridge_3d.prm",
-                       {"Film/Active=true",
+                       {"Phase field/Free energy=tissue",
+                        "Phase field/Interface width=12",
+                        "Phase field/Linear solver=direct",
+                        "Phase field/Reuse factorisation=true",
+                        "Phase field/Simplified Newton test=false",
+                        "Mesh/Cylinder cells=five-cell disk",
+                        "Mesh/Min level=1",
+                        "Film/Active=true",
                         "Film/Plate film=planar",
                         "Model/Flow=darcy",
                         "Phase field/Mobility=1",

@@ -51,7 +51,11 @@ TEST(PhaseFieldMesh, GmshSlabEqualsGridGenerator)
 
 TEST(PhaseFieldMesh, GmshCylinder3D)
 {
+  // GridGenerator's five-cell disk, the mesh of cylinder_3d.msh
   const std::vector<std::string> sets      = {"Phase field/Interface width=16",
+                                              "Phase field/Free energy=tissue",
+                                              "Mesh/Cylinder cells=five-cell disk",
+                                              "Mesh/Min level=1",
                                               "Mesh/Cells per interface=2",
                                               "Phase field/Linear solver=direct",
                                               "Time/End time=1e-4",
