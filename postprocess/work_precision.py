@@ -282,13 +282,14 @@ LIVING = {
         prm="prm/small_bridge.prm", np=1,
         common=["Model/Stop at rupture=true"],
         observables=[
-            ("t_rupture_h", 11.525, 0.017, "obstacle, eps = 1 µm", 0.02),
-            ("R1_star_um", 24.73, 0.31, "obstacle, eps = 1 µm", 0.05)],
+            # eps = 1 µm (shipped), bar = the eps = 2 -> 1 difference
+            ("t_rupture_h", 11.559, 0.014, "obstacle, eps = 1 µm", 0.02),
+            ("R1_star_um", 24.44, 1.23, "obstacle, eps = 1 µm", 0.05)],
         families={
             "ode": LEVELS[:1], "quasistatic": LEVELS[1:],
             "phasefield 2D obstacle Q1, 4 cells/2eps": [
                 ("eps 4", eps(4)), ("eps 3", eps(3)),
-                ("eps 2 (shipped)", eps(2))],
+                ("eps 2", eps(2))],
             "phasefield 3D obstacle Q1, coarse": [
                 ("eps 8", THREE_D_COARSE + eps(8) + [
                     "Phase field/Time stepping/Tolerance=1e-2"])],
