@@ -366,6 +366,20 @@ namespace livebridge
                                 value,
                                 "needs an adaptive mesh (Mesh/Refinement "
                                 "interval > 0)");
+            // each level ends at a steady step of the full Maximum time
+            // step; outputs closer than that cut every step short, and the
+            // run would stay on the coarse levels to the end
+            if (parameters.output.interval < pf.max_dt * (1 - 1e-12))
+              throw_input_error(
+                parameters,
+                name,
+                value,
+                "needs Output/Interval >= Phase field/Time stepping/Maximum "
+                "time step (" +
+                  format_number(pf.max_dt) +
+                  " h): the steady-state test that moves to the next level "
+                  "needs a full maximum step, which outputs every " +
+                  format_number(parameters.output.interval) + " h cut short");
           }
         if (pf.scheme == "stabilised linear" &&
             pf.free_energy == "tissue obstacle")

@@ -79,6 +79,8 @@ expect_error "stabilised linear with the obstacle" "Scheme = stabilised linear: 
   --set "Phase field/Time stepping/Scheme=stabilised linear" "$src/prm/verification/static_bridge.prm"
 expect_error "nested iteration without a steady state" "Coarse levels first = 1: needs a steady-state run" \
   --set "Mesh/Coarse levels first=1" "$src/prm/small_bridge.prm"
+expect_error "nested iteration with outputs inside a step" "Coarse levels first = 2: needs Output/Interval >= Phase field/Time stepping/Maximum time step" \
+  --set "Output/Interval=100" "$src/prm/verification/static_bridge.prm"
 expect_error "nested iteration on a fixed mesh" "Coarse levels first = 1: needs an adaptive mesh" \
   --set "Mesh/Coarse levels first=1" --set "Mesh/Refinement interval=0" "$src/prm/verification/static_bridge.prm"
 expect_error "ida with the obstacle" "Scheme = ida: SUNDIALS IDA integrates a fixed mesh of a closed system with a smooth free energy: not with Free energy = tissue obstacle" \

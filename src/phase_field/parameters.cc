@@ -374,7 +374,9 @@ namespace livebridge
         "again from Initial time step, until Max level (nested iteration). "
         "The transient is paid on the coarse mesh; the answer is the steady "
         "state at Max level, and max_bridge_volume_defect counts the outputs "
-        "from the last refinement on. 0: off. Range 0-3.",
+        "from the last refinement on. A level ends at a steady step of the "
+        "full Maximum time step, so Output/Interval must not be shorter. "
+        "0: off. Range 0-3.",
         Patterns::Integer(0, 3));
       prm.leave_subsection();
 
