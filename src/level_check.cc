@@ -285,6 +285,26 @@ namespace livebridge
                             format_number(pf.min_dt),
                             "must not exceed Maximum time step (" +
                               format_number(pf.max_dt) + ")");
+        if (pf.medium_obstacle_regularisation != 0)
+          {
+            const std::string value =
+              format_number(pf.medium_obstacle_regularisation);
+            const std::string name =
+              "Phase field/Medium obstacle regularisation";
+            if (pf.medium_obstacle_regularisation < 1e-8)
+              throw_input_error(parameters,
+                                name,
+                                value,
+                                "must be 0 (off) or in 1e-8-0.1");
+            if (pf.free_energy == "tissue obstacle" &&
+                pf.linear_solver == "amg")
+              throw_input_error(parameters,
+                                name,
+                                value,
+                                "needs Phase field/Linear solver = direct or "
+                                "mumps (the amg block preconditioner knows "
+                                "one medium well)");
+          }
         if (pf.free_energy == "double well")
           {
             if (pf.korteweg_mobility)

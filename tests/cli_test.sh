@@ -77,6 +77,10 @@ expect_error "explicit euler with moving plates" "Scheme = explicit euler" \
   --set "Phase field/Time stepping/Scheme=explicit euler" "$src/prm/forced_rupture.prm"
 expect_error "stabilised linear with the obstacle" "Scheme = stabilised linear: not with Free energy = tissue obstacle" \
   --set "Phase field/Time stepping/Scheme=stabilised linear" "$src/prm/verification/static_bridge.prm"
+expect_error "far-medium well with amg" "Medium obstacle regularisation = 1e-05: needs Phase field/Linear solver = direct or mumps" \
+  --set "Phase field/Linear solver=amg" "$src/prm/verification/static_bridge.prm"
+expect_error "far-medium well out of range" "Medium obstacle regularisation = 1e-09: must be 0 (off) or in 1e-8-0.1" \
+  --set "Phase field/Medium obstacle regularisation=1e-9" "$src/prm/verification/static_bridge.prm"
 expect_error "nested iteration without a steady state" "Coarse levels first = 1: needs a steady-state run" \
   --set "Mesh/Coarse levels first=1" "$src/prm/small_bridge.prm"
 expect_error "nested iteration with outputs inside a step" "Coarse levels first = 2: needs Output/Interval >= Phase field/Time stepping/Maximum time step" \

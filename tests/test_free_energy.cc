@@ -55,7 +55,11 @@ namespace
 
 TEST(FreeEnergy, DerivativesMatchFiniteDifferences)
 {
-  for (const auto &e : tissue_energies())
+  auto energies = tissue_energies();
+  // the far medium's obstacle: a stiffer medium well
+  energies.push_back(
+    std::make_shared<ObstacleTissueEnergy>(sigma, eps, theta, 1e-3, 1e-5));
+  for (const auto &e : energies)
     for (double phi = -0.2; phi <= 1.2; phi += 0.0137)
       {
         SCOPED_TRACE(e->name() + " at phi = " + std::to_string(phi));
@@ -65,7 +69,8 @@ TEST(FreeEnergy, DerivativesMatchFiniteDifferences)
         const double scale = std::abs(e->bulk_second(phi)) + 1;
         EXPECT_NEAR(e->bulk_derivative(phi), fd1, 1e-5 * scale);
         // f'' of the obstacle jumps at delta and 1 - delta: skip those
-        if (std::abs(phi - 1e-3) > 1e-5 && std::abs(phi - 1 + 1e-3) > 1e-5)
+        if (std::abs(phi - 1e-3) > 1e-5 && std::abs(phi - 1 + 1e-3) > 1e-5 &&
+            std::abs(phi - 1e-5) > 2e-6)
           EXPECT_NEAR(e->bulk_second(phi), fd2, 1e-4 * scale);
         EXPECT_NEAR(e->convex_derivative(phi) + e->concave_derivative(phi),
                     e->bulk_derivative(phi),
@@ -146,4 +151,36 @@ TEST(FreeEnergy, ObstacleWellsAreStiff)
       const TissueDoubleWell quartic(sigma, eps, theta);
       EXPECT_LT(shift, 10 * delta * mu / quartic.bulk_second(0));
     }
+}
+
+TEST(FreeEnergy, FarMediumWellIsStifferAndKeepsTheInterface)
+{
+  // delta_medium regularises only the medium's well: the medium's phi moves
+  // 100 times less under the same mu, the tissue's well and the interface
+  // (f' on [delta, 1 - delta]) stay those of the one-delta obstacle, and f
+  // differs from it there by a constant (a linear term c phi would move mu
+  // by c: here f(1) = W (delta - delta_medium)/2 is that term's trace)
+  const ObstacleTissueEnergy one(sigma, eps, theta, 1e-3);
+  const ObstacleTissueEnergy far(sigma, eps, theta, 1e-3, 1e-5);
+  const double               W = 4 * sigma / (M_PI * eps);
+  EXPECT_DOUBLE_EQ(far.regularisation(), 1e-3);
+  EXPECT_DOUBLE_EQ(far.medium_regularisation(), 1e-5);
+  EXPECT_DOUBLE_EQ(one.medium_regularisation(), 1e-3);
+  EXPECT_NEAR(far.bulk_second(0), W / 1e-5 - 2 * W, 1e-9 * W / 1e-5);
+  EXPECT_NEAR(far.bulk_second(1), one.bulk_second(1), 1e-12 * W / 1e-3);
+  const double mu = sigma * 0.05;
+  EXPECT_NEAR(mu / far.bulk_second(0),
+              1e-2 * mu / one.bulk_second(0),
+              1e-4 * mu / one.bulk_second(0));
+  for (double phi = 2e-3; phi < 1 - 1e-3; phi += 0.0137)
+    {
+      EXPECT_NEAR(far.bulk_derivative(phi),
+                  one.bulk_derivative(phi),
+                  1e-12 * W);
+      EXPECT_NEAR(far.bulk(phi) - one.bulk(phi),
+                  0.5 * W * (1e-3 - 1e-5),
+                  1e-12 * W);
+    }
+  EXPECT_NEAR(far.bulk(1), 0.5 * W * (1e-3 - 1e-5), 1e-12 * W);
+  EXPECT_EQ(far.bulk(0), 0.0);
 }

@@ -199,10 +199,12 @@ namespace livebridge
             fe_values.reinit(cell);
             fe_values[phi_x].get_function_values(solution, phi);
             fe_values[phi_x].get_function_gradients(solution, grad);
+            const FreeEnergy &e_cell = energy_on(cell);
             for (unsigned int q = 0; q < quadrature.size(); ++q)
               {
-                F += (e.bulk(phi[q]) + 0.5 * kappa * grad[q].norm_square()) *
-                     weight(fe_values.quadrature_point(q)) * fe_values.JxW(q);
+                F +=
+                  (e_cell.bulk(phi[q]) + 0.5 * kappa * grad[q].norm_square()) *
+                  weight(fe_values.quadrature_point(q)) * fe_values.JxW(q);
               }
             if (e.has_wall_energy())
               for (const auto f : cell->face_indices())

@@ -302,6 +302,7 @@ namespace livebridge
       sp.compress();
       system_matrix.reinit(sp);
       system_rhs.reinit(locally_owned, mpi_communicator);
+      far_medium_cells.clear(); // a new mesh: chosen anew at the next use
       solution.reinit(locally_owned, locally_relevant, mpi_communicator);
       old_solution.reinit(locally_owned, locally_relevant, mpi_communicator);
       older_solution.reinit(locally_owned, locally_relevant, mpi_communicator);
@@ -350,6 +351,7 @@ namespace livebridge
         VectorTools::interpolate(dof_handler, f, owned);
         constraints.distribute(owned);
         solution = owned;
+        far_medium_cells.clear();
       };
       interpolate();
       for (unsigned int i = settings.min_level;

@@ -82,6 +82,73 @@ namespace livebridge
 
     template <int dim>
     void
+    CahnHilliard<dim>::update_far_medium()
+    {
+      choose_far_medium_cells();
+    }
+
+    template <int dim>
+    void
+    CahnHilliard<dim>::choose_far_medium_cells() const
+    {
+      far_medium_cells.clear();
+      if (!settings.far_medium_energy)
+        return;
+      // far: every phi coefficient of the cell and of its face neighbours
+      // (the finer ones across a hanging face) within the band threshold of
+      // the medium, so that the interface's foot, and the cells it moves
+      // into before the next update, keep the regular wells
+      const FreeEnergy &near      = *settings.energy;
+      const double      tolerance = near.band_threshold() * near.phase_scale();
+      std::vector<double> values(fe.n_dofs_per_cell());
+      const auto          in_medium = [&](const auto &c) {
+        c->get_dof_values(solution, values.begin(), values.end());
+        for (unsigned int k = 0; k < values.size(); ++k)
+          if (fe.system_to_component_index(k).first == 0 &&
+              std::abs(values[k] - near.c_alpha()) > tolerance)
+            return false;
+        return true;
+      };
+      far_medium_cells.assign(triangulation.n_active_cells(), 0);
+      for (const auto &cell : dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned() && in_medium(cell))
+          {
+            bool far = true;
+            for (const auto f : cell->face_indices())
+              {
+                if (!far || cell->at_boundary(f))
+                  continue;
+                const auto neighbor = cell->neighbor(f);
+                if (neighbor->has_children())
+                  {
+                    for (unsigned int sf = 0; sf < cell->face(f)->n_children();
+                         ++sf)
+                      far = far &&
+                            in_medium(cell->neighbor_child_on_subface(f, sf));
+                  }
+                else
+                  far = in_medium(neighbor);
+              }
+            far_medium_cells[cell->active_cell_index()] = far;
+          }
+    }
+
+    template <int dim>
+    const FreeEnergy &
+    CahnHilliard<dim>::energy_on(
+      const typename DoFHandler<dim>::active_cell_iterator &cell) const
+    {
+      if (!settings.far_medium_energy)
+        return *settings.energy;
+      if (far_medium_cells.empty())
+        choose_far_medium_cells();
+      return far_medium_cells[cell->active_cell_index()]
+               ? *settings.far_medium_energy
+               : *settings.energy;
+    }
+
+    template <int dim>
+    void
     CahnHilliard<dim>::assemble_newton_system(const double dt,
                                               const bool   with_matrix)
     {
@@ -151,6 +218,11 @@ namespace livebridge
             cell_matrix = 0;
             cell_rhs    = 0;
             fe_values.reinit(cell);
+            // the bulk energy of this cell (fixed between far-medium updates)
+            const FreeEnergy      &e_cell = energy_on(cell);
+            const TreatedCurvature curvature_cell(e_cell,
+                                                  energy_treatment,
+                                                  friction);
             cell->get_dof_values(solution, local.begin(), local.end());
             cell->get_dof_values(old_solution,
                                  local_old.begin(),
@@ -194,13 +266,13 @@ namespace livebridge
                                            : transport.velocity[first + q];
                 // f' at phi^{n+1}; split: convex part at phi^{n+1}, concave
                 // part at phi^n; linearised: f'(phi^n) + S (phi - phi^n)
-                const double fprime = split ? e.convex_derivative(phi[q]) +
-                                                e.concave_derivative(phi_old[q])
-                                      : linearised
-                                        ? e.bulk_derivative(phi_old[q]) +
-                                            S_bulk * (phi[q] - phi_old[q])
-                                        : e.bulk_derivative(phi[q]);
-                const double f2     = curvature.bulk(phi[q]);
+                const double fprime =
+                  split ? e_cell.convex_derivative(phi[q]) +
+                            e_cell.concave_derivative(phi_old[q])
+                  : linearised ? e_cell.bulk_derivative(phi_old[q]) +
+                                   S_bulk * (phi[q] - phi_old[q])
+                               : e_cell.bulk_derivative(phi[q]);
+                const double f2 = curvature_cell.bulk(phi[q]);
                 // mobility lagged in phi (linear in mu^{n+1}, energy stable)
                 // (the DAE of an external integrator: at phi^{n+1})
                 const double M = M_of.at_fraction(

@@ -247,12 +247,15 @@ namespace livebridge
     ObstacleTissueEnergy::ObstacleTissueEnergy(const double sigma,
                                                const double epsilon,
                                                const double theta,
-                                               const double delta)
+                                               const double delta,
+                                               const double delta_medium)
         : epsilon(epsilon)
         , delta(delta)
+        , delta_medium(delta_medium > 0 ? delta_medium : delta)
         , W(4 * sigma / (M_PI * epsilon))
         , kappa(8 * sigma * epsilon / M_PI)
         , P(W / delta)
+        , P_medium(W / this->delta_medium)
         , wetting(sigma, theta)
     {
     }
@@ -264,16 +267,22 @@ namespace livebridge
       return 0.5 * (1 - std::sin(x));
     }
 
-    // f' = W (1 - 2 phi) - max(0, W - P phi) + max(0, W - P (1 - phi)):
-    // the shifted Moreau-Yosida penalty of the constraint 0 <= phi <= 1
+    // f' = W (1 - 2 phi) - max(0, W - P_m phi) + max(0, W - P (1 - phi)):
+    // the shifted Moreau-Yosida penalty of the constraint 0 <= phi <= 1,
+    // P_m = W/delta_medium on the medium's side, P = W/delta on the
+    // tissue's. With delta_medium != delta the wells differ in height by
+    // W (delta - delta_medium)/2, a linear term c phi that moves mu by a
+    // constant and changes neither the flux nor the plate condition.
 
     double
     ObstacleTissueEnergy::bulk(const double phi) const
     {
-      const double x = std::min(phi, 1 - phi); // f is symmetric about 1/2
+      if (phi < delta_medium)
+        return 0.5 * (P_medium - 2 * W) * phi * phi;
+      const double x = 1 - phi;
       if (x < delta)
-        return 0.5 * (P - 2 * W) * x * x;
-      return W * x * (1 - x) - 0.5 * W * delta;
+        return 0.5 * (P - 2 * W) * x * x + 0.5 * W * (delta - delta_medium);
+      return W * phi * (1 - phi) - 0.5 * W * delta_medium;
     }
 
     double
@@ -291,13 +300,14 @@ namespace livebridge
     double
     ObstacleTissueEnergy::convex_derivative(const double phi) const
     {
-      return -std::max(0.0, W - P * phi) + std::max(0.0, W - P * (1 - phi));
+      return -std::max(0.0, W - P_medium * phi) +
+             std::max(0.0, W - P * (1 - phi));
     }
 
     double
     ObstacleTissueEnergy::convex_second(const double phi) const
     {
-      return (phi < delta || phi > 1 - delta) ? P : 0.0;
+      return phi < delta_medium ? P_medium : (phi > 1 - delta ? P : 0.0);
     }
 
     double
@@ -337,6 +347,21 @@ namespace livebridge
                                                  pf.gradient_coefficient,
                                                  pf.c_alpha,
                                                  pf.c_beta);
+    }
+
+    std::shared_ptr<const FreeEnergy>
+    create_far_medium_energy(const SceneParameters &parameters)
+    {
+      const auto &pf = parameters.phase_field;
+      if (pf.free_energy != "tissue obstacle" ||
+          pf.medium_obstacle_regularisation == 0)
+        return nullptr;
+      return std::make_shared<ObstacleTissueEnergy>(
+        parameters.mechanics.surface_tension,
+        pf.interface_width,
+        parameters.mechanics.contact_angle(),
+        pf.obstacle_regularisation,
+        pf.medium_obstacle_regularisation);
     }
   } // namespace phase_field
 } // namespace livebridge

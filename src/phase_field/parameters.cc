@@ -65,6 +65,20 @@ namespace livebridge
         "Range 1e-8-0.1.",
         Patterns::Double(1e-8, 0.1));
       prm.add_parameter(
+        "Medium obstacle regularisation",
+        medium_obstacle_regularisation,
+        "[1] delta of the medium's well of the 'tissue obstacle' free "
+        "energy on the cells of the far medium: cells on which, and on whose "
+        "face neighbours, phi^n stays within the band threshold (1e-3) of "
+        "0. The medium's bulk shift delta pi eps kappa_c/4 fills the whole "
+        "medium, so the tissue it takes grows with the medium's volume; a "
+        "small delta there keeps it out, while the interface and its foot "
+        "keep 'Obstacle regularisation' (a small delta at the foot pins "
+        "weakly driven contact lines; docs/numerics.md). 0: off, one delta "
+        "everywhere. Needs Linear solver = direct or mumps; ignored by the "
+        "other free energies. Range 0 or 1e-8-0.1.",
+        Patterns::Double(0, 0.1));
+      prm.add_parameter(
         "Mobility",
         mobility,
         "[µm^3/(h mN/m)] (tissue) or [length^2 / (time energy density)] "

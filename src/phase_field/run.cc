@@ -46,6 +46,7 @@ namespace livebridge
       s.min_level               = pf.min_level;
       s.max_level               = pf.max_level;
       s.energy                  = create_free_energy(parameters);
+      s.far_medium_energy       = create_far_medium_energy(parameters);
       s.refinement_threshold    = pf.refinement_threshold > 0
                                     ? pf.refinement_threshold
                                     : s.energy->band_threshold();

@@ -222,12 +222,21 @@ namespace livebridge
           energy_before = F;
           controller.after_acceptance(dt, factor);
           ++steps_on_mesh;
-          if (parameters.refinement_interval > 0 &&
-              stats.steps % parameters.refinement_interval == 0)
+          // remesh and choose the far medium anew (each changes the
+          // functional the next steps minimise: the energy is measured
+          // again); on a fixed mesh the far medium every 5 steps
+          const unsigned int interval = parameters.refinement_interval > 0
+                                          ? parameters.refinement_interval
+                                          : 5;
+          if (stats.steps % interval == 0)
             {
-              ch.adapt_mesh();
-              ++stats.remeshes;
-              steps_on_mesh = 0;
+              if (parameters.refinement_interval > 0)
+                {
+                  ch.adapt_mesh();
+                  ++stats.remeshes;
+                  steps_on_mesh = 0;
+                }
+              ch.update_far_medium();
               energy_before = ch.energy();
             }
           return dt;

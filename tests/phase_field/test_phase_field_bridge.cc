@@ -15,23 +15,30 @@
 #include "pf_test_tools.h"
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 namespace
 {
   void
-  check_bridge(const double R0, const double C, const double theta_deg)
+  check_bridge(const double                    R0,
+               const double                    C,
+               const double                    theta_deg,
+               const std::vector<std::string> &more = {})
   {
     const std::string tag = std::to_string((int)R0) + "_" +
                             std::to_string((int)(100 * C)) + "_" +
                             std::to_string((int)theta_deg);
+    std::vector<std::string> sets = {
+      "Geometry/Aggregate radius=" + std::to_string(R0),
+      "Geometry/Compression ratio=" + std::to_string(C),
+      "Mechanics/Contact angle=" + std::to_string(theta_deg),
+      "Output/Interval=1e5"};
+    sets.insert(sets.end(), more.begin(), more.end());
     const auto out =
       pf_test::run_scene("static_bridge.prm",
-                         {"Geometry/Aggregate radius=" + std::to_string(R0),
-                          "Geometry/Compression ratio=" + std::to_string(C),
-                          "Mechanics/Contact angle=" +
-                            std::to_string(theta_deg),
-                          "Output/Interval=1e5"},
-                         "bridge" + tag);
+                         sets,
+                         "bridge" + tag + (more.empty() ? "" : "_more"));
     const auto &m = out.final_shape;
     ASSERT_TRUE(m.R1 && m.r_contact_top && m.r_contact_bottom &&
                 m.enclosed_volume);
@@ -102,6 +109,13 @@ TEST(PhaseFieldBridge, Theta150)
 TEST(PhaseFieldBridge, Theta90Small)
 {
   check_bridge(50, 0.3, 90);
+}
+// The medium's volume does not matter: sixteen times the shipped medium
+// around the smallest bridge (without the far medium's stiffer well its R1
+// falls 1.4 % short, its tissue outside {phi > 1/2} reaches 3 %)
+TEST(PhaseFieldBridge, Theta90SmallInAWideDomain)
+{
+  check_bridge(50, 0.3, 90, {"Geometry/Domain radius=1000"});
 }
 
 // Initial condition/Perturbation on the compressed sphere: the radius

@@ -68,6 +68,11 @@ namespace livebridge
       /** The free energy (bulk, gradient and plate terms). */
       std::shared_ptr<const FreeEnergy> energy =
         std::make_shared<GenericDoubleWell>(1, 1, 0, 1);
+      /** The free energy on cells of the far medium (energy_on()): the
+       *  obstacle with a stiffer medium well, so that the medium away from
+       *  the interface holds less of the bulk shift. Null: energy
+       *  everywhere. */
+      std::shared_ptr<const FreeEnergy> far_medium_energy;
       /** The mobility M + K_t s(phi^n)^2 of the flux. */
       Mobility mobility;
       /** Contact-line mobility Gamma_w; 0: static wetting condition. */
@@ -190,6 +195,13 @@ namespace livebridge
        *  phi^{n-1}; restores the volume exactly (see docs/numerics.md). */
       void
       adapt_mesh();
+
+      /** Choose the cells of the far medium anew from the current state
+       *  (energy_on()). Until the next call, or the next change of the mesh
+       *  or of the initial condition, every step and energy() use that
+       *  choice, so each step minimises one fixed functional. */
+      void
+      update_far_medium();
 
       /** int phi (x 2 pi in axisymmetric mode). */
       double
@@ -411,6 +423,20 @@ namespace livebridge
       /** Mark cells for refinement (interface band) and coarsening. */
       bool
       mark_cells();
+      /** The free energy on @p cell: far_medium_energy where phi stays
+       *  within the band threshold of the medium on the cell and on its face
+       *  neighbours (in the state of the last update_far_medium()), else
+       *  energy. */
+      const FreeEnergy &
+      energy_on(const typename dealii::DoFHandler<dim>::active_cell_iterator
+                  &cell) const;
+      /** Far-medium flag of each active cell (by active_cell_index), from
+       *  the state at the last update_far_medium(); empty: to be chosen from
+       *  the current state at the next use. */
+      mutable std::vector<unsigned char> far_medium_cells;
+      /** far_medium_cells from the current state. */
+      void
+      choose_far_medium_cells() const;
       /** Weight of a quadrature point: r in axisymmetric mode, else 1. */
       double
       weight(const dealii::Point<dim> &p) const

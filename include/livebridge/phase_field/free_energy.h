@@ -314,10 +314,13 @@ namespace livebridge
     class ObstacleTissueEnergy : public FreeEnergy
     {
     public:
+      /** delta regularises the tissue's well (phi > 1), delta_medium the
+       *  medium's (phi < 0); delta_medium <= 0 takes delta for both. */
       ObstacleTissueEnergy(double sigma,
                            double epsilon,
                            double theta_radians,
-                           double delta);
+                           double delta,
+                           double delta_medium = 0);
       std::string
       name() const override
       {
@@ -369,16 +372,22 @@ namespace livebridge
       /** (1 - sin(d/eps))/2 for |d| < pi eps/2, 0 or 1 beyond. */
       double
       tissue_profile(double d) const override;
-      /** The regularisation delta (dimensionless, 0 < delta < 1/4). */
+      /** The tissue well's regularisation delta (0 < delta < 1/4). */
       double
       regularisation() const
       {
         return delta;
       }
+      /** The medium well's regularisation (0 < delta_medium < 1/4). */
+      double
+      medium_regularisation() const
+      {
+        return delta_medium;
+      }
 
     private:
-      double                epsilon, delta;
-      double                W, kappa, P;
+      double                epsilon, delta, delta_medium;
+      double                W, kappa, P, P_medium;
       SineProfileWallEnergy wetting;
     };
 
@@ -408,5 +417,11 @@ namespace livebridge
      *  Throws InputError for inconsistent parameters. */
     std::shared_ptr<const FreeEnergy>
     create_free_energy(const SceneParameters &parameters);
+
+    /** The energy of the far medium (CahnHilliardSettings::far_medium_energy)
+     *  of 'Phase field/Medium obstacle regularisation'; null when it is 0 or
+     *  the free energy is not 'tissue obstacle'. */
+    std::shared_ptr<const FreeEnergy>
+    create_far_medium_energy(const SceneParameters &parameters);
   } // namespace phase_field
 } // namespace livebridge

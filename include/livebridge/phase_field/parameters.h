@@ -28,7 +28,8 @@ namespace livebridge
       /** Interface width epsilon [µm] (tissue free energies). */
       double interface_width = 4.0;
       /** Moreau-Yosida regularisation delta of the obstacle potential. */
-      double obstacle_regularisation = 1e-3;
+      double obstacle_regularisation        = 1e-3;
+      double medium_obstacle_regularisation = 0;
       /** Constant mobility M [µm^3/(h mN/m)] (tissue) or [model units]. */
       double mobility = 10.0;
       /** Add K s^2 to the mobility (tissue's Darcy flow, K from Flow). */
