@@ -174,6 +174,13 @@ namespace livebridge
       const double S        = curvature.wall_stabiliser;
       const double S_bulk   = curvature.bulk_stabiliser;
       const double friction = curvature.friction;
+      // the far medium's bulk curvature (energy_on()); its plate energy and
+      // stabilisers are those of e
+      const std::unique_ptr<const TreatedCurvature> far_curvature =
+        settings.far_medium_energy
+          ? std::make_unique<const TreatedCurvature>(
+              *settings.far_medium_energy, energy_treatment, friction)
+          : nullptr;
 
       const QGauss<dim - 1>                face_quadrature(fe.degree + 2);
       FEValues<dim>                        fe_values(fe,
@@ -219,10 +226,9 @@ namespace livebridge
             cell_rhs    = 0;
             fe_values.reinit(cell);
             // the bulk energy of this cell (fixed between far-medium updates)
-            const FreeEnergy      &e_cell = energy_on(cell);
-            const TreatedCurvature curvature_cell(e_cell,
-                                                  energy_treatment,
-                                                  friction);
+            const FreeEnergy       &e_cell = energy_on(cell);
+            const TreatedCurvature &curvature_cell =
+              &e_cell == &e ? curvature : *far_curvature;
             cell->get_dof_values(solution, local.begin(), local.end());
             cell->get_dof_values(old_solution,
                                  local_old.begin(),
