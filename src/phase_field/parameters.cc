@@ -69,8 +69,9 @@ namespace livebridge
         medium_obstacle_regularisation,
         "[1] delta of the medium's well of the 'tissue obstacle' free "
         "energy on the cells of the far medium: cells on which, and on whose "
-        "face neighbours, phi^n stays within the band threshold (1e-3) of "
-        "0. The medium's bulk shift delta pi eps kappa_c/4 fills the whole "
+        "face neighbours, phi is within the band threshold (1e-3) of 0, "
+        "chosen at each mesh adaptation (every 5 steps on a fixed mesh). The "
+        "medium's bulk shift delta pi eps kappa_c/4 fills the whole "
         "medium, so the tissue it takes grows with the medium's volume; a "
         "small delta there keeps it out, while the interface and its foot "
         "keep 'Obstacle regularisation' (a small delta at the foot pins "
