@@ -225,20 +225,22 @@ namespace livebridge
           // remesh and choose the far medium anew (each changes the
           // functional the next steps minimise: the energy is measured
           // again); on a fixed mesh the far medium every 5 steps
-          const unsigned int interval = parameters.refinement_interval > 0
-                                          ? parameters.refinement_interval
-                                          : 5;
-          if (stats.steps % interval == 0)
+          const bool remesh = parameters.refinement_interval > 0 &&
+                              stats.steps % parameters.refinement_interval == 0;
+          const bool far_medium =
+            ch.has_far_medium() &&
+            (remesh ||
+             (parameters.refinement_interval == 0 && stats.steps % 5 == 0));
+          if (remesh)
             {
-              if (parameters.refinement_interval > 0)
-                {
-                  ch.adapt_mesh();
-                  ++stats.remeshes;
-                  steps_on_mesh = 0;
-                }
-              ch.update_far_medium();
-              energy_before = ch.energy();
+              ch.adapt_mesh();
+              ++stats.remeshes;
+              steps_on_mesh = 0;
             }
+          if (far_medium)
+            ch.update_far_medium();
+          if (remesh || far_medium)
+            energy_before = ch.energy();
           return dt;
         }
     }

@@ -202,6 +202,12 @@ namespace livebridge
        *  choice, so each step minimises one fixed functional. */
       void
       update_far_medium();
+      /** Does the free energy have a far medium (far_medium_energy)? */
+      bool
+      has_far_medium() const
+      {
+        return settings.far_medium_energy != nullptr;
+      }
 
       /** int phi (x 2 pi in axisymmetric mode). */
       double
